@@ -1,0 +1,164 @@
+"""The ``hrl-edu`` command.
+
+    hrl-edu doctor                      check rendering, ffmpeg and versions
+    hrl-edu envs                        list the environments
+    hrl-edu train ALGO ENV --steps N --seed S --out DIR [--set key=value ...] [--resume]
+    hrl-edu eval DIR --episodes N [--video FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.metadata
+import platform
+import sys
+import time
+
+
+def _version(dist: str) -> str:
+    try:
+        return importlib.metadata.version(dist)
+    except importlib.metadata.PackageNotFoundError:
+        return "not installed"
+
+
+def doctor(args=None) -> int:
+    """Print the GL backend, renderer string, ffmpeg, versions and a measured frame rate."""
+    from hrl_edu import render, video
+
+    ok = True
+    print(f"python      {platform.python_version()} ({platform.platform()})")
+    for dist in ("hrl-edu", "mujoco", "gymnasium", "torch", "numpy", "mediapy", "matplotlib"):
+        print(f"{dist:<11} {_version(dist)}")
+    choice = render.backend_choice()
+    if choice.backend is None:
+        print("GL backend  NONE")
+        print(render._no_backend_message(choice.failures))
+        return 1
+    try:
+        info = render.gl_info()
+        print(f"GL backend  {info['backend']} (chosen by {info['chosen_by']})")
+        print(f"GL renderer {info.get('renderer', '?')} / {info.get('version', '?')}")
+    except Exception as exc:
+        print(f"GL backend  {choice.backend} FAILED to make a context: {type(exc).__name__}: {exc}")
+        print(render.INSTALL_HELP)
+        return 1
+    exe = video.ffmpeg_path()
+    print(f"ffmpeg      {exe or 'NOT FOUND (videos cannot be written: apt-get install ffmpeg)'}")
+    ok &= exe is not None
+    try:
+        fps = measure_fps()
+        print(f"render      {fps:.0f} frames/s (PointFourRooms, 320x240, cheap settings)")
+    except Exception as exc:
+        print(f"render      FAILED: {type(exc).__name__}: {exc}")
+        return 1
+    print("OK" if ok else "PROBLEMS (see above)")
+    return 0 if ok else 1
+
+
+def measure_fps(env_id: str = "hrl_edu/PointFourRooms-v0", frames: int = 100, **kwargs) -> float:
+    """Frames per second of ``env.render()`` (after a warm-up frame)."""
+    import gymnasium as gym
+    import numpy as np
+
+    import hrl_edu  # noqa: F401  (registers the envs)
+
+    env = gym.make(env_id, render_mode="rgb_array", **kwargs)
+    env.reset(seed=0)
+    img = env.render()
+    if img.std() == 0:
+        raise RuntimeError("rendered frame is blank (a single colour): see README, troubleshooting")
+    t = time.perf_counter()
+    for _ in range(frames):
+        env.step(np.zeros(env.action_space.shape, dtype=env.action_space.dtype))
+        env.render()
+    fps = frames / (time.perf_counter() - t)
+    env.close()
+    return fps
+
+
+def list_envs(args=None) -> int:
+    import gymnasium as gym
+
+    from hrl_edu import envs
+
+    for env_id in envs.env_ids():
+        spec = gym.spec(env_id)
+        env = gym.make(env_id)
+        space = env.observation_space
+        print(
+            f"{env_id:<32} obs {space['observation'].shape[0]:>3}  goal {space['desired_goal'].shape[0]}  "
+            f"action {env.action_space.shape[0]}  steps {spec.max_episode_steps}"
+        )
+        env.close()
+    return 0
+
+
+def _parse_sets(pairs: list[str]) -> dict[str, str]:
+    out = {}
+    for pair in pairs or []:
+        if "=" not in pair:
+            raise SystemExit(f"--set expects key=value; got {pair!r}")
+        key, value = pair.split("=", 1)
+        out[key.strip()] = value.strip()
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="hrl-edu", description="hierarchical RL, one idea per module")
+    sub = parser.add_subparsers(dest="command", required=True)
+    sub.add_parser("doctor", help="check rendering, ffmpeg, versions")
+    sub.add_parser("envs", help="list the environments")
+    tr = sub.add_parser("train", help="train an agent into a run directory")
+    tr.add_argument("algo")
+    tr.add_argument("env")
+    tr.add_argument("--steps", type=int, default=None, help="env steps (default: the algorithm's)")
+    tr.add_argument("--seed", type=int, default=0)
+    tr.add_argument("--out", required=True, help="run directory")
+    tr.add_argument("--levels", type=int, default=None, help="hierarchy levels (hac and its variants)")
+    tr.add_argument("--preset", default=None, help="named hyperparameter preset")
+    tr.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config field")
+    tr.add_argument("--resume", action="store_true", help="continue the run in --out")
+    tr.add_argument("--quiet", action="store_true", help="no progress bar")
+    ev = sub.add_parser("eval", help="evaluate a run directory greedily")
+    ev.add_argument("run_dir")
+    ev.add_argument("--episodes", type=int, default=20)
+    ev.add_argument("--seed", type=int, default=12345)
+    ev.add_argument("--video", default=None, help="write an mp4 of the first episodes here")
+    args = parser.parse_args(argv)
+
+    if args.command == "doctor":
+        return doctor(args)
+    if args.command == "envs":
+        return list_envs(args)
+    from hrl_edu import train
+
+    try:
+        if args.command == "train":
+            overrides = _parse_sets(args.set)
+            if args.levels is not None:
+                overrides["levels"] = str(args.levels)
+            train.train(
+                args.algo,
+                args.env,
+                steps=args.steps,
+                seed=args.seed,
+                out=args.out,
+                overrides=overrides,
+                preset=args.preset,
+                resume=args.resume,
+                progress=not args.quiet,
+            )
+            return 0
+        if args.command == "eval":
+            result = train.evaluate_run(args.run_dir, episodes=args.episodes, seed=args.seed, video=args.video)
+            print(" ".join(f"{k}={v:.3f}" if isinstance(v, float) else f"{k}={v}" for k, v in result.items()))
+            return 0
+    except (ValueError, FileNotFoundError, KeyError) as exc:
+        print(f"hrl-edu {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,277 @@
+r"""Neural networks shared by the learners (:mod:`hrl_edu.ddpg`, :mod:`hrl_edu.sac`).
+
+Every network is goal-conditioned in the simplest possible way: its input is the
+concatenation ``[obs, goal]`` (the critic: ``[obs, action, goal]``). A learner that is
+not goal-conditioned uses ``goal_dim = 0``; a ``(B, 0)`` tensor concatenates to nothing.
+
+=========================  =======================  ======================================
+Network                    ``forward(...)``          returns
+=========================  =======================  ======================================
+:class:`DeterministicActor`  ``(obs, goal)``           action ``(B, act_dim)`` inside the bounds
+:class:`SquashedGaussianActor`  ``(obs, goal)``        action ``(B, act_dim)``, log-prob ``(B,)``
+:class:`Critic`             ``(obs, action, goal)``   Q ``(B,)``  (flat, *not* ``(B, 1)``)
+:class:`DiscreteCritic`     ``(obs, goal)``           Q ``(B, n_actions)``, one per option
+=========================  =======================  ======================================
+
+**Bounded actions.** A box ``[low, high]`` is reached with a tanh squash::
+
+    a = tanh(x) * half_range + mid,      mid = (high + low) / 2,  half_range = (high - low) / 2
+
+**HAC's bounded critic.** With sparse rewards in {-1, 0} and an attempt that lasts at most
+``H`` steps (after which subgoal testing gives the penalty ``-H``), every true Q value lies
+in ``[-H, 0]``. HAC builds that range into the network::
+
+    Q(s, a, g) = -H * sigmoid(x + offset),          x = last linear layer
+
+The last layer starts near zero (weights ~ U(+-3e-3)), so initially ``Q ~ -H * sigmoid(offset)``.
+Asking for ``-H * sigmoid(offset) = q_init`` (an optimistic ``q_init`` slightly below 0,
+HAC uses -0.067) gives::
+
+    sigmoid(offset) = p = -q_init / H
+    offset = log(p / (1 - p)) = -log(1/p - 1) = -log(H / (-q_init) - 1)
+
+which is Levy's ``q_offset = -log(q_limit / q_init - 1)`` with ``q_limit = -H``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+import torch
+from torch import nn
+
+FINAL_INIT = 3e-3
+"""Last layers start with weights and biases ~ U(-3e-3, 3e-3) (DDPG paper, HAC): the actor
+starts near the middle of its box and a bounded critic starts at ``q_init``."""
+
+
+def mlp(in_dim: int, hidden: tuple[int, ...], out_dim: int, activation: type[nn.Module] = nn.ReLU) -> nn.Sequential:
+    """``Linear -> activation`` for each hidden width, then a plain ``Linear`` to ``out_dim``.
+
+    The last layer is initialised small (:data:`FINAL_INIT`), so the output starts near 0.
+    """
+    layers: list[nn.Module] = []
+    sizes = [in_dim, *hidden]
+    for a, b in zip(sizes[:-1], sizes[1:]):
+        layers += [nn.Linear(a, b), activation()]
+    last = nn.Linear(sizes[-1], out_dim)
+    nn.init.uniform_(last.weight, -FINAL_INIT, FINAL_INIT)
+    nn.init.uniform_(last.bias, -FINAL_INIT, FINAL_INIT)
+    layers.append(last)
+    return nn.Sequential(*layers)
+
+
+def check_bounds(low, high) -> tuple[np.ndarray, np.ndarray]:
+    """Validate an action box; return ``(low, high)`` as float32 vectors.
+
+    Raises ``ValueError`` unless both are finite 1-D vectors of equal length with
+    ``low < high`` everywhere (a tanh squash cannot reach an infinite or empty interval).
+    """
+    low = np.asarray(low, dtype=np.float32)
+    high = np.asarray(high, dtype=np.float32)
+    if low.ndim != 1 or low.shape != high.shape or low.size == 0:
+        raise ValueError(f"action_low and action_high must be 1-D of equal length; got shapes {low.shape} and {high.shape}")
+    if not (np.all(np.isfinite(low)) and np.all(np.isfinite(high))):
+        raise ValueError(f"action bounds must be finite; got low={low}, high={high}")
+    if np.any(low >= high):
+        raise ValueError(f"action bounds need low < high in every dimension; got low={low}, high={high}")
+    return low, high
+
+
+class DeterministicActor(nn.Module):
+    """``pi(s, g) = tanh(mlp([s, g])) * half_range + mid``: a deterministic action in the box."""
+
+    def __init__(self, obs_dim: int, goal_dim: int, action_low, action_high, hidden: tuple[int, ...] = (64, 64, 64)):
+        super().__init__()
+        low, high = check_bounds(action_low, action_high)
+        self.net = mlp(obs_dim + goal_dim, tuple(hidden), low.size)
+        # Buffers (not parameters): they move with .to(device) and are saved in state_dict.
+        self.register_buffer("mid", torch.as_tensor((high + low) / 2))
+        self.register_buffer("half_range", torch.as_tensor((high - low) / 2))
+
+    def forward(self, obs: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
+        return torch.tanh(self.net(torch.cat([obs, goal], dim=-1))) * self.half_range + self.mid
+
+
+class SquashedGaussianActor(nn.Module):
+    r"""SAC's policy: a Gaussian in an unbounded space, squashed by tanh into the box.
+
+    ::
+
+        mean, log_std = mlp([s, g]),   log_std clamped to [log_std_min, log_std_max]
+        u = mean + std * eps,  eps ~ N(0, I)         (reparameterised: gradients flow into mean, std)
+        y = tanh(u) in (-1, 1)^d,      a = y * half_range + mid
+        log pi(y | s) = sum_i [ log N(u_i; mean_i, std_i) - log(1 - tanh(u_i)^2) ]
+
+    TRAP, the tanh correction: ``u`` and ``y`` have different densities; forgetting the
+    ``- log(1 - tanh(u)^2)`` term makes the entropy estimate wrong and alpha tuning drifts.
+    We use the stable identity ``log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u))``
+    (the naive form gives ``log 0 = -inf`` once tanh saturates).
+
+    The returned log-prob is the density of ``y``, the action in *normalised* units
+    (-1, 1)^d. The density of the scaled action ``a`` differs only by the constant
+    ``-sum_i log(half_range_i)``, which has no gradient but would shift the entropy; keeping
+    normalised units means a target entropy of ``-|A|`` means the same for every box.
+
+    ``deterministic=True`` returns ``tanh(mean)`` (scaled), the greedy action.
+    """
+
+    def __init__(
+        self,
+        obs_dim: int,
+        goal_dim: int,
+        action_low,
+        action_high,
+        hidden: tuple[int, ...] = (256, 256, 256),
+        log_std_min: float = -20.0,
+        log_std_max: float = 2.0,
+    ):
+        super().__init__()
+        low, high = check_bounds(action_low, action_high)
+        self.act_dim = low.size
+        self.net = mlp(obs_dim + goal_dim, tuple(hidden), 2 * self.act_dim)  # [mean, log_std]
+        self.log_std_min, self.log_std_max = log_std_min, log_std_max
+        self.register_buffer("mid", torch.as_tensor((high + low) / 2))
+        self.register_buffer("half_range", torch.as_tensor((high - low) / 2))
+
+    def forward(
+        self,
+        obs: torch.Tensor,
+        goal: torch.Tensor,
+        deterministic: bool = False,
+        generator: torch.Generator | None = None,
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        mean, log_std = self.net(torch.cat([obs, goal], dim=-1)).chunk(2, dim=-1)
+        log_std = log_std.clamp(self.log_std_min, self.log_std_max)
+        std = log_std.exp()
+        if deterministic:
+            u = mean
+        else:
+            eps = torch.randn(mean.shape, generator=generator, device=mean.device, dtype=mean.dtype)
+            u = mean + std * eps
+        # log N(u; mean, std), written out: -((u - mean)/std)^2 / 2 - log std - log(2 pi)/2
+        log_prob = (-0.5 * ((u - mean) / std) ** 2 - log_std - 0.5 * math.log(2 * math.pi)).sum(-1)
+        log_prob = log_prob - (2 * (math.log(2) - u - nn.functional.softplus(-2 * u))).sum(-1)
+        return torch.tanh(u) * self.half_range + self.mid, log_prob
+
+
+def bounded_q_offset(q_bound: float, q_init: float) -> float:
+    """The offset with ``-q_bound * sigmoid(offset) == q_init``: ``-log(q_bound / (-q_init) - 1)``.
+
+    Needs ``-q_bound < q_init < 0`` (the initial value must lie strictly inside the range).
+    """
+    if not (q_bound > 0 and -q_bound < q_init < 0):
+        raise ValueError(f"need q_bound > 0 and -q_bound < q_init < 0; got q_bound={q_bound}, q_init={q_init}")
+    return -math.log(q_bound / (-q_init) - 1)
+
+
+class Critic(nn.Module):
+    """``Q(s, a, g) = mlp([s, a, g])``, or HAC's bounded ``-H * sigmoid(mlp(...) + offset)`` in [-H, 0].
+
+    Pass ``q_bound=H`` for the bounded version; ``q_init`` is its initial output (see the
+    module docstring for the offset). Returns a flat ``(B,)`` tensor.
+    """
+
+    def __init__(
+        self,
+        obs_dim: int,
+        goal_dim: int,
+        act_dim: int,
+        hidden: tuple[int, ...] = (64, 64, 64),
+        q_bound: float | None = None,
+        q_init: float = -0.067,
+    ):
+        super().__init__()
+        self.net = mlp(obs_dim + act_dim + goal_dim, tuple(hidden), 1)
+        self.q_bound = q_bound
+        self.offset = None if q_bound is None else bounded_q_offset(q_bound, q_init)
+
+    def forward(self, obs: torch.Tensor, action: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
+        # TRAP: squeeze to (B,). A (B, 1) Q minus a (B,) target broadcasts to (B, B) silently.
+        x = self.net(torch.cat([obs, action, goal], dim=-1)).squeeze(-1)
+        if self.q_bound is None:
+            return x
+        return -self.q_bound * torch.sigmoid(x + self.offset)
+
+
+class DiscreteCritic(nn.Module):
+    """``Q(s, g, .) = mlp([s, g])``: one Q value per discrete action (option), shape ``(B, n_actions)``."""
+
+    def __init__(self, obs_dim: int, goal_dim: int, n_actions: int, hidden: tuple[int, ...] = (256, 256)):
+        super().__init__()
+        self.net = mlp(obs_dim + goal_dim, tuple(hidden), n_actions)
+
+    def forward(self, obs: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
+        return self.net(torch.cat([obs, goal], dim=-1))
+
+
+# --------------------------------------------------------------------------------------
+# Plumbing shared by the learners: input checks, numpy -> torch, Polyak averaging.
+# --------------------------------------------------------------------------------------
+
+
+def to_tensor(x, device: torch.device) -> torch.Tensor:
+    """A float32 tensor on ``device`` from a numpy array, a list or a tensor (no copy when possible)."""
+    if isinstance(x, torch.Tensor):
+        return x.to(device=device, dtype=torch.float32)
+    return torch.as_tensor(np.asarray(x, dtype=np.float32), device=device)
+
+
+def obs_goal_arrays(obs, goal, obs_dim: int, goal_dim: int) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Check one ``(obs_dim,)`` or a batch ``(B, obs_dim)`` of observations and the matching goals.
+
+    Returns float32 arrays ``(B, obs_dim)``, ``(B, goal_dim)`` and ``single`` (whether the
+    input was one unbatched observation). ``goal`` may be ``None`` when ``goal_dim == 0``.
+    Raises ``ValueError`` naming the expected shapes.
+    """
+    obs = np.asarray(obs, dtype=np.float32)
+    single = obs.ndim == 1
+    if obs.ndim not in (1, 2) or obs.shape[-1] != obs_dim:
+        raise ValueError(f"obs must have shape ({obs_dim},) or (B, {obs_dim}); got {obs.shape}")
+    if goal is None and goal_dim == 0:
+        goal = np.zeros((*obs.shape[:-1], 0), dtype=np.float32)
+    goal = np.asarray(goal, dtype=np.float32)
+    expected = (goal_dim,) if single else (obs.shape[0], goal_dim)
+    if goal.shape != expected:
+        raise ValueError(f"goal must have shape {expected} to match obs of shape {obs.shape}; got {goal.shape}")
+    if single:
+        obs, goal = obs[None], goal[None]
+    return obs, goal, single
+
+
+def batch_tensors(batch: Mapping, shapes: Mapping[str, tuple[int, ...]], device: torch.device) -> dict[str, torch.Tensor]:
+    """Convert the named entries of a replay batch to float32 tensors, checking their shapes.
+
+    ``shapes`` maps a key to the trailing shape expected after the batch dimension, e.g.
+    ``{"obs": (obs_dim,), "reward": ()}``. A key whose trailing shape is ``(0,)`` (an empty
+    goal) may be missing. Raises ``ValueError`` naming the expected shapes.
+    """
+    if "obs" not in batch:
+        raise ValueError(f"batch is missing 'obs'; expected keys {sorted(shapes)}")
+    size = len(batch["obs"])  # B, the batch size every entry must share
+    out = {}
+    for key, trailing in shapes.items():
+        if key not in batch and trailing == (0,):
+            out[key] = torch.zeros((size, 0), device=device)
+            continue
+        if key not in batch:
+            raise ValueError(f"batch is missing {key!r}; expected keys {sorted(shapes)}")
+        value = to_tensor(batch[key], device)
+        if tuple(value.shape) != (size, *trailing):
+            raise ValueError(f"batch[{key!r}] must have shape {(size, *trailing)} (B={size}); got {tuple(value.shape)}")
+        out[key] = value
+    return out
+
+
+def adam(params, lr: float, device: torch.device) -> torch.optim.Adam:
+    """Adam; the fused kernel (one call for all parameters) where available, about 10% faster here."""
+    return torch.optim.Adam(params, lr=lr, fused=device.type in ("cpu", "cuda"))
+
+
+@torch.no_grad()
+def polyak_update(target: nn.Module, source: nn.Module, tau: float) -> None:
+    """``theta_target <- (1 - tau) * theta_target + tau * theta``, in place, for every parameter."""
+    for p_target, p in zip(target.parameters(), source.parameters()):
+        p_target.lerp_(p, tau)

@@ -1,0 +1,15 @@
+"""Strip outputs and execution counts from notebooks, in place: ``python tools/strip_notebooks.py tutorials/*.ipynb``."""
+
+import sys
+
+import nbformat
+
+for path in sys.argv[1:]:
+    nb = nbformat.read(path, as_version=4)
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.outputs = []
+            cell.execution_count = None
+        cell.metadata.pop("execution", None)
+    nbformat.write(nb, path)
+    print("stripped", path)

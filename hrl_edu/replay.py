@@ -236,8 +236,9 @@ class EpisodeReplay:
             self._head = start
         self._n_valid += length
         self.n_episodes += 1
+        self._pending_start = self.pos  # where the next incremental episode will begin
 
-    def _check_transition_dict(self, item: Mapping, leading: tuple[int, ...], what: str) -> None:
+    def _check_names(self, item: Mapping, what: str) -> None:
         if not isinstance(item, Mapping):
             raise ValueError(f"{what} must be a dict {{field: array}}, got {type(item).__name__}")
         missing = [k for k in self.fields if k not in item]
@@ -247,6 +248,8 @@ class EpisodeReplay:
                 f"{what}: missing fields {missing}, unexpected fields {extra}; "
                 f"this buffer stores exactly {list(self.fields)}"
             )
+
+    def _check_shapes(self, item: Mapping, leading: tuple[int, ...], what: str) -> None:
         for k, shape in self.fields.items():
             got = np.shape(item[k])
             want = (*leading, *shape)
@@ -266,8 +269,7 @@ class EpisodeReplay:
                 f"add_episode: {self._pending_len} transitions of an unfinished episode were added with add(); "
                 "call end_episode() before add_episode()"
             )
-        if not isinstance(episode, Mapping) or not episode:
-            raise ValueError(f"add_episode: episode must be a non-empty dict {{field: (T, *shape) array}}, got {episode!r}")
+        self._check_names(episode, "add_episode")
         lengths = {k: (np.shape(v)[0] if np.ndim(v) > 0 else None) for k, v in episode.items()}
         T = next(iter(lengths.values()))
         if T is None or any(n != T for n in lengths.values()):
@@ -279,7 +281,7 @@ class EpisodeReplay:
                 f"add_episode: episode length T={T} exceeds capacity={self.capacity}; "
                 f"use a buffer with capacity >= {T} (ideally many episodes long)"
             )
-        self._check_transition_dict(episode, (T,), "add_episode")
+        self._check_shapes(episode, (T,), "add_episode")
         start = self.pos
         slots = (start + np.arange(T)) % self.capacity
         self._invalidate_overwritten(slots)
@@ -300,7 +302,8 @@ class EpisodeReplay:
                 f"{self.capacity}; an episode cannot be longer than the capacity (call end_episode() or "
                 "use a larger buffer)"
             )
-        self._check_transition_dict(transition, (), "add")
+        self._check_names(transition, "add")
+        self._check_shapes(transition, (), "add")
         slot = self.pos
         self._invalidate_overwritten(np.array([slot]))
         if self._pending_len == 0:

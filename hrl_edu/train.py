@@ -1,0 +1,667 @@
+"""The training loop: episodes, greedy evaluation on a fixed schedule, run directories, resume.
+
+A *run directory* holds everything needed to load a run back, and nothing else is needed::
+
+    config.json        what ran: algorithm, env, seed, every config field, version, commit
+    metrics.csv        one row per evaluation: env_steps, episodes, eval_success_rate, eval_return,
+                       wall_s, train_success_rate and the mean losses since the previous row
+    checkpoint.pt      the agent's weights and optimisers (small; what data/ ships)
+    resume.pt          replay buffers and random states (only needed by --resume)
+
+The loop (the same for every algorithm; an *agent* owns how an episode is played)::
+
+    for each training episode:
+        stats = agent.run_episode(env, train=True)      # acts, stores transitions, updates
+        env_steps += stats["steps"]
+        if env_steps >= next_eval:                      # fixed schedule, in env steps
+            evaluate greedily on a fixed set of seeded episodes
+            append a row to metrics.csv; save checkpoint.pt and resume.pt
+
+Flat agents (``sac``, ``sac-her``, ``ddpg``, ``ddpg-her``) live here too: one off-policy step
+loop with HER sampling. Hierarchies (``hac``) register themselves in :data:`ALGORITHMS`.
+
+CRITICAL: ``truncated`` (time limit) never becomes ``terminated`` in the replay buffer: a learner
+must bootstrap through a time limit (the state was not terminal, the clock just ran out).
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import os
+import subprocess
+import time
+import typing
+from collections import defaultdict
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import torch
+from gymnasium import spaces
+
+from hrl_edu import her
+from hrl_edu.ddpg import DDPG, DDPGConfig
+from hrl_edu.replay import EpisodeReplay, goal_fields
+from hrl_edu.sac import SAC, SACConfig
+
+# -------------------------------------------------------------------------------------------------
+# Configs
+# -------------------------------------------------------------------------------------------------
+
+
+@dataclass
+class TrainConfig:
+    """What every run has, whatever the algorithm."""
+
+    algo: str = "sac-her"
+    """Algorithm name, one of :data:`ALGORITHMS`."""
+    env_id: str = "hrl_edu/PointReach-v0"
+    """A gymnasium id with a dict goal observation."""
+    seed: int = 0
+    """Seeds torch, the agent's generators and the training env. One seed fixes a CPU run."""
+    total_steps: int = 20_000
+    """Env steps of training (the run stops at the first episode end at or past it)."""
+    eval_every: int = 2_000
+    """Greedy evaluation every this many env steps (at the next episode end)."""
+    eval_episodes: int = 20
+    """Episodes per evaluation, seeded ``eval_seed + i``: the same goals every time."""
+    eval_seed: int = 10_000
+    """First seed of the evaluation episodes (kept away from training seeds)."""
+    torch_threads: int = 1
+    """torch intra-op threads. Small MLPs are fastest on one thread; it also keeps runs reproducible."""
+
+
+@dataclass
+class OffPolicyConfig:
+    """The flat off-policy loop: replay, HER and the update schedule (SB3's names and defaults)."""
+
+    buffer_size: int = 1_000_000
+    """Replay capacity in transitions (preallocated)."""
+    batch_size: int = 256
+    """Transitions per gradient step."""
+    learning_starts: int = 1_000
+    """Env steps of uniform random actions before the first update."""
+    train_freq: int = 1
+    """Do ``gradient_steps`` updates every this many env steps."""
+    gradient_steps: int = 1
+    """Updates per ``train_freq`` env steps."""
+    her_strategy: str = "future"
+    """HER goal choice: future | final | episode."""
+    n_sampled_goal: int = 4
+    """Relabelled goals per real one (HER ratio k/(k+1)); 0 turns HER off."""
+
+    def __post_init__(self):
+        for name in ("buffer_size", "batch_size", "train_freq", "gradient_steps"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} must be >= 1; got {getattr(self, name)}")
+        if self.n_sampled_goal < 0:
+            raise ValueError(f"n_sampled_goal must be >= 0; got {self.n_sampled_goal}")
+        her.get_strategy(self.her_strategy)  # raises for an unknown name
+
+
+# -------------------------------------------------------------------------------------------------
+# Environments
+# -------------------------------------------------------------------------------------------------
+
+GOAL_KEYS = ("observation", "achieved_goal", "desired_goal")
+
+
+def make_env(env_id: str, **kwargs) -> gym.Env:
+    """Make and check a goal env: dict observation with the three keys, vectorised compute_reward."""
+    from hrl_edu import envs
+
+    env = envs.make(env_id, **kwargs)
+    check_goal_env(env)
+    return env
+
+
+def check_goal_env(env: gym.Env) -> None:
+    space = env.observation_space
+    if not isinstance(space, spaces.Dict) or not set(GOAL_KEYS) <= set(space.spaces):
+        raise ValueError(
+            f"{env.spec.id if env.spec else env}: the observation space must be a Dict with keys "
+            f"{list(GOAL_KEYS)} (the gymnasium-robotics goal API); got {space}"
+        )
+    if not isinstance(env.action_space, spaces.Box):
+        raise ValueError(f"continuous learners need a Box action space; got {env.action_space}")
+    if not hasattr(env.unwrapped, "compute_reward"):
+        raise ValueError("the env has no compute_reward(achieved_goal, desired_goal, info): HER cannot relabel")
+    her.check_vectorised_reward(env.unwrapped.compute_reward, space["desired_goal"].shape[0])
+
+
+def _dims(env: gym.Env) -> tuple[int, int, int]:
+    s = env.observation_space
+    return s["observation"].shape[0], s["desired_goal"].shape[0], env.action_space.shape[0]
+
+
+# -------------------------------------------------------------------------------------------------
+# The flat agent: one off-policy learner, optionally with HER
+# -------------------------------------------------------------------------------------------------
+
+
+class FlatAgent:
+    """A goal-conditioned off-policy learner (DDPG or SAC) with a replay buffer and HER sampling.
+
+    Per env step (SB3's schedule): act (uniform random before ``learning_starts``), store the
+    transition, and every ``train_freq`` steps do ``gradient_steps`` updates on HER batches.
+    """
+
+    def __init__(self, env: gym.Env, learner_cls, learner_cfg, loop: OffPolicyConfig, seed: int):
+        self.loop = loop
+        obs_dim, goal_dim, act_dim = _dims(env)
+        self.low, self.high = env.action_space.low, env.action_space.high
+        self.learner = learner_cls(obs_dim, goal_dim, self.low, self.high, learner_cfg, seed=seed)
+        self.buffer = EpisodeReplay(loop.buffer_size, goal_fields(obs_dim, goal_dim, act_dim))
+        self.rng = np.random.default_rng(seed + 1)  # random warm-up actions and batch sampling
+        self.reward_fn = env.unwrapped.compute_reward
+        self.action_dtype = env.action_space.dtype
+        self.env_steps = 0
+
+    def run_episode(self, env: gym.Env, train: bool, seed: int | None = None, on_step: Callable | None = None) -> dict:
+        """Play one episode; when ``train``, explore, store and update. Returns its statistics."""
+        obs, info = env.reset(seed=seed)
+        losses: dict[str, list[float]] = defaultdict(list)
+        total, steps, done = 0.0, 0, False
+        while not done:
+            if on_step is not None:
+                on_step([])
+            if train and self.env_steps < self.loop.learning_starts:
+                action = self.rng.uniform(self.low, self.high)
+            else:
+                action = self.learner.act(obs["observation"], obs["desired_goal"], explore=train)
+            next_obs, reward, terminated, truncated, info = env.step(action.astype(self.action_dtype))
+            if train:
+                self.buffer.add(
+                    {
+                        "obs": obs["observation"],
+                        "achieved_goal": obs["achieved_goal"],
+                        "desired_goal": obs["desired_goal"],
+                        "action": action,
+                        "reward": reward,
+                        "next_obs": next_obs["observation"],
+                        "next_achieved_goal": next_obs["achieved_goal"],
+                        "terminated": float(terminated),  # CRITICAL: never `truncated`
+                    }
+                )
+                self.env_steps += 1
+                if self._should_update():
+                    for _ in range(self.loop.gradient_steps):
+                        for k, v in self.update().items():
+                            losses[k].append(v)
+            obs, total, steps = next_obs, total + float(reward), steps + 1
+            done = terminated or truncated
+        if on_step is not None:
+            on_step([])
+        if train:
+            self.buffer.end_episode()
+        stats = {"steps": steps, "return": total, "is_success": float(info.get("is_success", 0.0))}
+        stats.update({k: float(np.mean(v)) for k, v in losses.items()})
+        return stats
+
+    def _should_update(self) -> bool:
+        # Only finished episodes are samplable (HER needs their future), so wait for the first one.
+        return (
+            self.env_steps >= self.loop.learning_starts
+            and self.env_steps % self.loop.train_freq == 0
+            and len(self.buffer) > 0
+        )
+
+    def update(self) -> dict[str, float]:
+        batch = her.sample_her_batch(
+            self.buffer,
+            self.loop.batch_size,
+            self.reward_fn,
+            self.rng,
+            strategy=self.loop.her_strategy,
+            n_sampled_goal=self.loop.n_sampled_goal,
+        )
+        return self.learner.update(batch)
+
+    def act(self, obs: dict, explore: bool = False) -> np.ndarray:
+        return self.learner.act(obs["observation"], obs["desired_goal"], explore=explore)
+
+    # checkpoint.pt holds weights and optimisers; resume.pt the buffer and random states
+    def state_dict(self) -> dict:
+        return {"learner": self.learner.state_dict()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.learner.load_state_dict(state["learner"])
+
+    def resume_state(self) -> dict:
+        return {"buffer": self.buffer.state_dict(), "rng": self.rng.bit_generator.state, "env_steps": self.env_steps}
+
+    def load_resume_state(self, state: dict) -> None:
+        self.buffer.load_state_dict(state["buffer"])
+        self.rng.bit_generator.state = state["rng"]
+        self.env_steps = int(state["env_steps"])
+
+
+# -------------------------------------------------------------------------------------------------
+# The algorithm registry
+# -------------------------------------------------------------------------------------------------
+
+
+@dataclass
+class AlgoSpec:
+    """How to build an algorithm: its config sections (name -> dataclass) and an agent factory.
+
+    ``defaults(env, preset)`` returns the config sections, ``build(env, sections, seed)`` the agent.
+    """
+
+    defaults: Callable[[gym.Env, str | None], dict]
+    build: Callable[[gym.Env, dict, int], object]
+    default_steps: int = 20_000
+    doc: str = ""
+
+
+def _flat(learner: str, use_her: bool) -> AlgoSpec:
+    learner_cls, cfg_cls = {"sac": (SAC, SACConfig), "ddpg": (DDPG, DDPGConfig)}[learner]
+
+    def defaults(env, preset):
+        if preset is not None:
+            raise ValueError(f"{learner}: no presets for flat learners (got preset={preset!r})")
+        loop = OffPolicyConfig(n_sampled_goal=4 if use_her else 0)
+        return {"loop": loop, learner: cfg_cls()}
+
+    def build(env, sections, seed):
+        return FlatAgent(env, learner_cls, sections[learner], sections["loop"], seed)
+
+    what = f"flat {learner.upper()}" + (" + HER (future, k=4)" if use_her else " without HER")
+    return AlgoSpec(defaults, build, doc=what)
+
+
+ALGORITHMS: dict[str, AlgoSpec] = {
+    "sac-her": _flat("sac", True),
+    "sac": _flat("sac", False),
+    "ddpg-her": _flat("ddpg", True),
+    "ddpg": _flat("ddpg", False),
+}
+
+
+def register(name: str, spec: AlgoSpec) -> None:
+    """Add an algorithm (hierarchies call this at import)."""
+    ALGORITHMS[name] = spec
+
+
+def _algo(name: str) -> AlgoSpec:
+    _load_plugins()
+    if name not in ALGORITHMS:
+        raise ValueError(f"unknown algorithm {name!r}; allowed: {', '.join(sorted(ALGORITHMS))}")
+    return ALGORITHMS[name]
+
+
+#: modules that register algorithms when imported
+PLUGINS = ("hrl_edu.hac",)
+
+
+def _load_plugins() -> None:
+    import importlib
+
+    for mod in PLUGINS:
+        try:
+            importlib.import_module(mod)
+        except ModuleNotFoundError as exc:
+            if exc.name != mod:
+                raise
+
+
+# -------------------------------------------------------------------------------------------------
+# Overrides: --set key=value
+# -------------------------------------------------------------------------------------------------
+
+
+def _parse_value(text: str, default, hint):
+    """Turn ``text`` into the type of the field (from its annotation and default)."""
+    low = text.strip().lower()
+    hint_s = str(hint)
+    if low in ("none", "null") and ("None" in hint_s or default is None):
+        return None
+    if isinstance(default, bool) or hint_s in ("bool", "<class 'bool'>"):
+        if low in ("1", "true", "yes", "on"):
+            return True
+        if low in ("0", "false", "no", "off"):
+            return False
+        raise ValueError(f"expected true/false, got {text!r}")
+    if isinstance(default, tuple) or "tuple" in hint_s:
+        parts = [p for p in text.replace("(", "").replace(")", "").split(",") if p.strip()]
+        elem = default[0] if isinstance(default, tuple) and default else (0 if "int" in hint_s else 0.0)
+        return tuple(type(elem)(float(p)) if isinstance(elem, int) else type(elem)(p) for p in parts)
+    if isinstance(default, int) or hint_s in ("int", "<class 'int'>"):
+        value = float(text)
+        if value != int(value):
+            raise ValueError(f"expected an integer, got {text!r}")
+        return int(value)
+    if isinstance(default, float) or "float" in hint_s:
+        return float(text)
+    return text
+
+
+def apply_overrides(sections: dict, train_cfg: TrainConfig, overrides: dict[str, str]) -> None:
+    """Set ``key=value`` pairs on the config sections; ``section.key`` picks a section explicitly."""
+    all_sections = {"train": train_cfg, **sections}
+    for key, text in overrides.items():
+        if "." in key:
+            sec, name = key.split(".", 1)
+            targets = [(sec, all_sections[sec])] if sec in all_sections else []
+        else:
+            name = key
+            targets = [(s, c) for s, c in all_sections.items() if name in {f.name for f in dataclasses.fields(c)}]
+        if not targets or name not in {f.name for f in dataclasses.fields(targets[0][1])}:
+            allowed = sorted(f"{s}.{f.name}" for s, c in all_sections.items() for f in dataclasses.fields(c))
+            raise ValueError(f"--set {key}: no such config field; allowed: {', '.join(allowed)}")
+        if len(targets) > 1:
+            raise ValueError(f"--set {key}: ambiguous, it is a field of {[s for s, _ in targets]}; write section.{name}")
+        sec, cfg = targets[0]
+        hints = typing.get_type_hints(type(cfg))
+        try:
+            value = _parse_value(text, getattr(cfg, name), hints.get(name))
+        except ValueError as exc:
+            raise ValueError(f"--set {key}={text}: {exc}") from None
+        setattr(cfg, name, value)
+        if hasattr(cfg, "__post_init__"):
+            cfg.__post_init__()
+
+
+# -------------------------------------------------------------------------------------------------
+# Evaluation
+# -------------------------------------------------------------------------------------------------
+
+
+def evaluate(agent, env: gym.Env, episodes: int, seed: int) -> dict[str, float]:
+    """Greedy episodes seeded ``seed + i``; success = ``info["is_success"]`` at the last step."""
+    succ, rets, lens = [], [], []
+    for i in range(episodes):
+        s = agent.run_episode(env, train=False, seed=seed + i)
+        succ.append(s["is_success"])
+        rets.append(s["return"])
+        lens.append(s["steps"])
+    return {
+        "eval_success_rate": float(np.mean(succ)),
+        "eval_return": float(np.mean(rets)),
+        "eval_success_std": float(np.std(succ)),
+        "eval_ep_len": float(np.mean(lens)),
+    }
+
+
+# -------------------------------------------------------------------------------------------------
+# Run directories
+# -------------------------------------------------------------------------------------------------
+
+
+def git_commit() -> str:
+    """The commit of the hrl-edu checkout (with ``-dirty`` when it has changes), or ``unknown``."""
+    root = Path(__file__).resolve().parent.parent
+    try:
+        sha = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=10)
+        if sha.returncode != 0:
+            return "unknown"
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"], cwd=root, capture_output=True, text=True, timeout=10
+        )
+        return sha.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
+    except (OSError, subprocess.TimeoutExpired):
+        return "unknown"
+
+
+def _atomic_torch_save(obj, path: Path) -> None:
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    torch.save(obj, tmp)
+    os.replace(tmp, path)
+
+
+def _write_metrics(path: Path, rows: list[dict]) -> None:
+    cols: list[str] = []
+    for row in rows:
+        cols.extend(k for k in row if k not in cols)
+    tmp = path.with_suffix(".csv.tmp")
+    with tmp.open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=cols)
+        writer.writeheader()
+        writer.writerows(rows)
+    os.replace(tmp, path)
+
+
+def read_metrics(run_dir: str | Path) -> list[dict[str, float]]:
+    """The rows of a run's metrics.csv as dicts of floats (empty cells become NaN)."""
+    path = Path(run_dir) / "metrics.csv"
+    if not path.exists():
+        raise FileNotFoundError(f"{path} does not exist: not a run directory, or no evaluation yet")
+    with path.open() as fh:
+        return [{k: float(v) if v not in ("", None) else float("nan") for k, v in row.items()} for row in csv.DictReader(fh)]
+
+
+def _sections_to_json(sections: dict) -> dict:
+    return {name: asdict(cfg) for name, cfg in sections.items()}
+
+
+def _sections_from_json(spec: AlgoSpec, env, data: dict, preset: str | None) -> dict:
+    sections = spec.defaults(env, preset)
+    for name, cfg in sections.items():
+        if name not in data:
+            raise ValueError(f"config.json has no section {name!r} (sections: {sorted(data)})")
+        known = {f.name for f in dataclasses.fields(cfg)}
+        unknown = set(data[name]) - known
+        if unknown:
+            raise ValueError(f"config.json section {name!r} has unknown fields {sorted(unknown)}")
+        kwargs = {k: tuple(v) if isinstance(getattr(cfg, k), tuple) and isinstance(v, list) else v for k, v in data[name].items()}
+        sections[name] = type(cfg)(**kwargs)
+    return sections
+
+
+@dataclass
+class Run:
+    """A loaded run: the agent, its configs and its env id."""
+
+    agent: object
+    train_cfg: TrainConfig
+    sections: dict
+    env_kwargs: dict = field(default_factory=dict)
+    preset: str | None = None
+
+    def make_env(self, **kwargs) -> gym.Env:
+        return make_env(self.train_cfg.env_id, **{**self.env_kwargs, **kwargs})
+
+
+def load_run(run_dir: str | Path) -> Run:
+    """Load an agent from its run directory alone (config.json + checkpoint.pt)."""
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise FileNotFoundError(f"run directory {run_dir} does not exist")
+    cfg_path, ckpt_path = run_dir / "config.json", run_dir / "checkpoint.pt"
+    if not cfg_path.exists():
+        raise FileNotFoundError(f"{run_dir} has no config.json: not a run directory made by `hrl-edu train`")
+    if not ckpt_path.exists():
+        raise FileNotFoundError(
+            f"{run_dir} has no checkpoint.pt: the run stopped before its first evaluation (checkpoints are "
+            "written at each evaluation); train longer or lower eval_every"
+        )
+    try:
+        data = json.loads(cfg_path.read_text())
+        train_cfg = TrainConfig(**data["train"])
+    except (json.JSONDecodeError, KeyError, TypeError) as exc:
+        raise ValueError(f"{cfg_path} is not a valid hrl-edu config: {exc}") from exc
+    spec = _algo(train_cfg.algo)
+    env = make_env(train_cfg.env_id, **data.get("env_kwargs", {}))
+    sections = _sections_from_json(spec, env, data["sections"], data.get("preset"))
+    agent = spec.build(env, sections, train_cfg.seed)
+    try:
+        state = torch.load(ckpt_path, map_location="cpu", weights_only=False)
+        agent.load_state_dict(state["agent"])
+    except Exception as exc:
+        raise ValueError(f"{ckpt_path} could not be loaded ({type(exc).__name__}: {exc})") from exc
+    env.close()
+    return Run(agent, train_cfg, sections, data.get("env_kwargs", {}), data.get("preset"))
+
+
+# -------------------------------------------------------------------------------------------------
+# The loop
+# -------------------------------------------------------------------------------------------------
+
+
+def train(
+    algo: str,
+    env_id: str,
+    steps: int | None = None,
+    seed: int = 0,
+    out: str | Path = "runs/run",
+    overrides: dict[str, str] | None = None,
+    preset: str | None = None,
+    resume: bool = False,
+    progress: bool = True,
+    env_kwargs: dict | None = None,
+) -> Path:
+    """Train ``algo`` on ``env_id`` into the run directory ``out`` and return its path.
+
+    ``overrides`` are ``--set`` pairs (strings, typed by the config field). ``resume=True``
+    continues the run found in ``out`` (its config wins; ``steps`` may extend it).
+    """
+    out = Path(out)
+    spec = _algo(algo)
+    env_kwargs = dict(env_kwargs or {})
+    if resume:
+        if not (out / "resume.pt").exists():
+            raise FileNotFoundError(f"--resume: {out} has no resume.pt to continue from")
+        data = json.loads((out / "config.json").read_text())
+        train_cfg = TrainConfig(**data["train"])
+        if train_cfg.algo != algo:
+            raise ValueError(f"--resume: {out} was trained with {train_cfg.algo!r}, not {algo!r}")
+        env_kwargs = data.get("env_kwargs", {})
+        preset = data.get("preset")
+        env = make_env(train_cfg.env_id, **env_kwargs)
+        sections = _sections_from_json(spec, env, data["sections"], preset)
+        if steps is not None:
+            train_cfg.total_steps = steps
+    else:
+        if (out / "checkpoint.pt").exists() or (out / "metrics.csv").exists():
+            raise FileExistsError(f"{out} already holds a run; pass --resume to continue it or choose another --out")
+        env = make_env(env_id, **env_kwargs)
+        train_cfg = TrainConfig(algo=algo, env_id=env.spec.id if env.spec else env_id, seed=seed)
+        train_cfg.total_steps = steps if steps is not None else spec.default_steps
+        sections = spec.defaults(env, preset)
+        apply_overrides(sections, train_cfg, overrides or {})
+
+    torch.set_num_threads(train_cfg.torch_threads)
+    torch.manual_seed(train_cfg.seed)
+    eval_env = make_env(train_cfg.env_id, **env_kwargs)
+    agent = spec.build(env, sections, train_cfg.seed)
+    out.mkdir(parents=True, exist_ok=True)
+
+    rows: list[dict] = []
+    env_steps = episodes = 0
+    wall_before = 0.0
+    next_eval = train_cfg.eval_every
+    first_seed: int | None = train_cfg.seed
+    if resume:
+        ckpt = torch.load(out / "checkpoint.pt", map_location="cpu", weights_only=False)
+        res = torch.load(out / "resume.pt", map_location="cpu", weights_only=False)
+        agent.load_state_dict(ckpt["agent"])
+        agent.load_resume_state(res["agent"])
+        env_steps, episodes, next_eval, wall_before = res["env_steps"], res["episodes"], res["next_eval"], res["wall_s"]
+        env.reset(seed=train_cfg.seed)  # then overwrite its random state with the saved one
+        env.unwrapped.np_random.bit_generator.state = res["env_rng"]
+        first_seed = None
+        rows = [r for r in _read_rows(out) if r["env_steps"] <= env_steps]
+    else:
+        (out / "config.json").write_text(
+            json.dumps(
+                {
+                    "train": asdict(train_cfg),
+                    "sections": _sections_to_json(sections),
+                    "preset": preset,
+                    "env_kwargs": env_kwargs,
+                    "hrl_edu_version": _version(),
+                    "commit": git_commit(),
+                    "command": _command_line(algo, env_id, train_cfg, overrides, preset),
+                },
+                indent=2,
+            )
+        )
+
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=train_cfg.total_steps, initial=min(env_steps, train_cfg.total_steps), disable=not progress,
+               desc=f"{algo} {train_cfg.env_id.split('/')[-1]} seed {train_cfg.seed}", unit="step")
+    start = time.perf_counter()
+    window: dict[str, list[float]] = defaultdict(list)
+    while env_steps < train_cfg.total_steps:
+        stats = agent.run_episode(env, train=True, seed=first_seed)
+        first_seed = None
+        env_steps += stats["steps"]
+        episodes += 1
+        bar.update(min(stats["steps"], max(0, train_cfg.total_steps - bar.n)))
+        window["train_success_rate"].append(stats["is_success"])
+        for k, v in stats.items():
+            if k not in ("steps", "return", "is_success"):
+                window[k].append(v)
+        if env_steps >= next_eval or env_steps >= train_cfg.total_steps:
+            row = {"env_steps": env_steps, "episodes": episodes}
+            row.update(evaluate(agent, eval_env, train_cfg.eval_episodes, train_cfg.eval_seed))
+            row["wall_s"] = round(wall_before + time.perf_counter() - start, 3)
+            row.update({k: float(np.mean(v)) for k, v in window.items()})
+            rows.append(row)
+            window.clear()
+            while next_eval <= env_steps:
+                next_eval += train_cfg.eval_every
+            _write_metrics(out / "metrics.csv", rows)
+            _atomic_torch_save({"agent": agent.state_dict(), "env_steps": env_steps}, out / "checkpoint.pt")
+            _atomic_torch_save(
+                {
+                    "agent": agent.resume_state(),
+                    "env_steps": env_steps,
+                    "episodes": episodes,
+                    "next_eval": next_eval,
+                    "wall_s": row["wall_s"],
+                    "env_rng": env.unwrapped.np_random.bit_generator.state,
+                },
+                out / "resume.pt",
+            )
+            bar.set_postfix(success=f"{row['eval_success_rate']:.2f}")
+    bar.close()
+    env.close()
+    eval_env.close()
+    return out
+
+
+def _read_rows(out: Path) -> list[dict]:
+    return read_metrics(out) if (out / "metrics.csv").exists() else []
+
+
+def _version() -> str:
+    from hrl_edu import __version__
+
+    return __version__
+
+
+def _command_line(algo, env_id, cfg: TrainConfig, overrides, preset) -> str:
+    parts = ["hrl-edu", "train", algo, env_id, "--steps", str(cfg.total_steps), "--seed", str(cfg.seed)]
+    if preset:
+        parts += ["--preset", preset]
+    for k, v in (overrides or {}).items():
+        parts += ["--set", f"{k}={v}"]
+    return " ".join(parts)
+
+
+def evaluate_run(run_dir: str | Path, episodes: int = 20, seed: int = 12345, video: str | Path | None = None,
+                 video_episodes: int = 1) -> dict:
+    """Load a run from its directory and evaluate it greedily; optionally write an mp4 of the first episodes."""
+    run = load_run(run_dir)
+    env = run.make_env(render_mode="rgb_array") if video else run.make_env()
+    result = evaluate(run.agent, env, episodes, seed)
+    if video:
+        from hrl_edu import video as _video
+
+        frames = []
+        for i in range(video_episodes):
+            def grab(markers, _env=env):
+                _env.unwrapped.set_markers(markers)
+                frames.append(_env.render())
+
+            run.agent.run_episode(env, train=False, seed=seed + i, on_step=grab)
+        _video.write_mp4(frames, video, fps=env.metadata.get("render_fps", 20))
+        result["video"] = str(video)
+    env.close()
+    return {"episodes": episodes, **result}

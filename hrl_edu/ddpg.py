@@ -228,7 +228,9 @@ class DDPG:
         pi = self.actor(obs, goal)
         actor_loss = -self.critic(obs, pi, goal).mean()
         if cfg.action_l2 > 0:
-            actor_loss = actor_loss + cfg.action_l2 * (((pi - self.actor.mid) / self.actor.half_range) ** 2).mean()
+            actor_loss = (
+                actor_loss + cfg.action_l2 * (((pi - self.actor.mid) / self.actor.half_range) ** 2).mean()
+            )
         self.actor_opt.zero_grad(set_to_none=True)
         actor_loss.backward()
         self.actor_opt.step()

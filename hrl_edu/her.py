@@ -29,17 +29,17 @@ chosen at index :math:`t'` (always the *next* achieved goal of transition :math:
 
 where the strategy picks :math:`t'` as
 
-=============  ===================================================  ==============================
-strategy       :math:`t'`                                           function
-=============  ===================================================  ==============================
-``future``     :math:`t' \sim \mathcal{U}\{t, \dots, T-1\}` (incl.)  :func:`future_goal_indices`
-``final``      :math:`t' = T-1`                                     :func:`final_goal_indices`
-``episode``    :math:`t' \sim \mathcal{U}\{0, \dots, T-1\}`          :func:`episode_goal_indices`
-=============  ===================================================  ==============================
+===========  ========================================================  ============================
+strategy     :math:`t'`                                                function
+===========  ========================================================  ============================
+``future``   :math:`t' \sim \mathcal{U}\{t, \dots, T-1\}` (inclusive)  :func:`future_goal_indices`
+``final``    :math:`t' = T-1`                                          :func:`final_goal_indices`
+``episode``  :math:`t' \sim \mathcal{U}\{0, \dots, T-1\}`              :func:`episode_goal_indices`
+===========  ========================================================  ============================
 
 With ``future`` and :math:`t' = t` the transition itself reaches the goal, so every relabelled
 set contains real successes. The paper stores :math:`k` = ``n_sampled_goal`` hindsight copies
-per real transition; relabelling at *sample time* (as SB3 and the paper's released code do)
+per real transition; relabelling at *sample time* (as SB3 and OpenAI baselines' HER do)
 gets the same 1 : k mix in expectation by relabelling a fraction
 
 .. math::
@@ -167,7 +167,11 @@ def get_strategy(strategy) -> Callable:
 
 def her_ratio(n_sampled_goal: int) -> float:
     r"""Fraction of a batch that is relabelled: :math:`1 - 1/(k+1)` (k=4 → 0.8, k=0 → 0)."""
-    if isinstance(n_sampled_goal, bool) or not isinstance(n_sampled_goal, (int, np.integer)) or n_sampled_goal < 0:
+    if (
+        isinstance(n_sampled_goal, bool)
+        or not isinstance(n_sampled_goal, (int, np.integer))
+        or n_sampled_goal < 0
+    ):
         raise ValueError(f"n_sampled_goal must be a non-negative int, got {n_sampled_goal!r}")
     return 1.0 - 1.0 / (int(n_sampled_goal) + 1)
 
@@ -241,7 +245,9 @@ def relabel(
     n = goals.shape[0]
     mask = np.asarray(her_mask)
     if mask.dtype != bool or mask.shape != (n,):
-        raise ValueError(f"relabel: her_mask must be a bool array of shape ({n},), got {mask.dtype} {mask.shape}")
+        raise ValueError(
+            f"relabel: her_mask must be a bool array of shape ({n},), got {mask.dtype} {mask.shape}"
+        )
     m = int(mask.sum())
     goal_source = np.asarray(goal_source)
     if goal_source.shape[1:] != goals.shape[1:] or goal_source.shape[0] not in (n, m):
@@ -253,29 +259,28 @@ def relabel(
     reward = np.array(batch["reward"], copy=True)
     terminated = np.array(batch["terminated"], copy=True)
     if m:
-        new_goal[mask] = goal_source[mask] if goal_source.shape[0] == n and n != m else goal_source
+        rows = np.flatnonzero(mask)  # integer rows: cheaper than repeating the boolean mask
+        new_goal[rows] = goal_source if goal_source.shape[0] == m else np.take(goal_source, rows, axis=0)
         # ONE vectorised call for every relabelled row. The reward of transition t is a
         # function of where the agent ARRIVED, phi(s_{t+1}) = next_achieved_goal, never of
         # where it started: r_t = r(phi(s_{t+1}), g).
-        achieved = np.asarray(batch["next_achieved_goal"])[mask]
-        new_reward = _call_reward(reward_fn, achieved, new_goal[mask], _select_rows(info, mask, n), "relabel")
-        reward[mask] = new_reward
-        if terminate_on_success:
-            terminated[mask] = new_reward == success_reward
+        achieved = np.take(np.asarray(batch["next_achieved_goal"]), rows, axis=0)
+        desired = np.take(new_goal, rows, axis=0)
+        new_reward = _call_reward(reward_fn, achieved, desired, _select_rows(info, mask, n), "relabel")
+        reward[rows] = new_reward
         # CRITICAL: `terminated` means "the MDP ended, do not bootstrap", i.e. a true terminal
         # state. Running out of time (truncation) is NOT terminal, so we never derive
         # terminated from "this was the last transition of its episode" (the `final` strategy
         # picks exactly that transition's goal). A time-limit end marked terminal teaches the
         # critic that the world stops at step T, which a goal-conditioned value cannot know.
         # Only success under the new goal (terminate_on_success) or the stored flag count.
+        if terminate_on_success:
+            terminated[rows] = new_reward == success_reward
     out = dict(batch)
     out[goal_key] = new_goal
     out["reward"] = reward
     out["terminated"] = terminated
     return out
-
-
-_LEARNER_KEYS = ("obs", "goal", "action", "reward", "next_obs", "terminated")
 
 
 def sample_her_batch(
@@ -300,17 +305,17 @@ def sample_her_batch(
         terminate_on_success: see :func:`relabel`.
 
     Returns:
-        =================  ===================  ===========================================
-        key                shape, dtype         content
-        =================  ===================  ===========================================
-        ``obs``            ``(B, obs_dim)`` f32  :math:`s_t`
-        ``goal``           ``(B, goal_dim)``     desired goal, or hindsight goal if ``her_mask``
-        ``action``         ``(B, act_dim)``      :math:`a_t`
-        ``reward``         ``(B,)``              stored, or recomputed for the new goal
-        ``next_obs``       ``(B, obs_dim)``      :math:`s_{t+1}`
-        ``terminated``     ``(B,)`` f32          1.0 = true terminal (never a time limit)
-        ``her_mask``       ``(B,)`` bool         rows that were relabelled (the first ones)
-        =================  ===================  ===========================================
+        ================  =====================  ==============================================
+        key               shape, dtype           content
+        ================  =====================  ==============================================
+        ``obs``           ``(B, obs_dim)`` f32   :math:`s_t`
+        ``goal``          ``(B, goal_dim)`` f32  desired goal, or the hindsight goal if ``her_mask``
+        ``action``        ``(B, act_dim)`` f32   :math:`a_t`
+        ``reward``        ``(B,)`` f32           stored, or recomputed for the new goal
+        ``next_obs``      ``(B, obs_dim)`` f32   :math:`s_{t+1}`
+        ``terminated``    ``(B,)`` f32           1.0 = true terminal (never a time limit)
+        ``her_mask``      ``(B,)`` bool          rows that were relabelled (the first ones)
+        ================  =====================  ==============================================
     """
     strategy_fn = get_strategy(strategy)  # fail on a bad name before touching the buffer
     rho = her_ratio(n_sampled_goal)
@@ -321,7 +326,9 @@ def sample_her_batch(
     if n_her:
         names.append("next_achieved_goal")
         if reward_fn is None:
-            raise ValueError("sample_her_batch: reward_fn is None but n_sampled_goal > 0 needs it to recompute rewards")
+            raise ValueError(
+                "sample_her_batch: reward_fn is None but n_sampled_goal > 0 needs it to recompute rewards"
+            )
     missing = [k for k in names if k not in buffer.fields]
     if missing:
         raise ValueError(
@@ -339,7 +346,7 @@ def sample_her_batch(
         # not phi(s_{t'}). With `future` (t' may equal t) this makes the relabelled transition a
         # guaranteed success when t' = t (the agent did reach phi(s_{t+1})), and `final` uses
         # the true last state of the episode, s_T, which no stored `achieved_goal` holds.
-        new_goals = buffer.data["next_achieved_goal"][goal_idx]
+        new_goals = np.take(buffer.data["next_achieved_goal"], goal_idx, axis=0)
         rows = relabel(rows, new_goals, her_mask, reward_fn, terminate_on_success=terminate_on_success)
 
     f32 = np.float32
@@ -398,12 +405,16 @@ def hac_relabel_episode(
         ``terminated`` as float32), ready for ``EpisodeReplay.add_episode``.
     """
     if "next_achieved_goal" not in episode:
-        raise ValueError(f"hac_relabel_episode: episode has no 'next_achieved_goal'; it has {sorted(episode)}")
+        raise ValueError(
+            f"hac_relabel_episode: episode has no 'next_achieved_goal'; it has {sorted(episode)}"
+        )
     next_ag = np.asarray(episode["next_achieved_goal"])
     T = next_ag.shape[0]
     gi = np.asarray(goal_indices, dtype=np.int64).reshape(-1)
     if gi.size == 0 or gi.min() < 0 or gi.max() >= T:
-        raise ValueError(f"hac_relabel_episode: goal_indices {gi.tolist()} must be non-empty and in [0, {T - 1}]")
+        raise ValueError(
+            f"hac_relabel_episode: goal_indices {gi.tolist()} must be non-empty and in [0, {T - 1}]"
+        )
     G = gi.size
     goals = next_ag[gi]  # (G, goal_dim): the state reached by transition j, see sample_her_batch
     achieved = np.broadcast_to(next_ag, (G, *next_ag.shape)).reshape(G * T, -1)
@@ -425,9 +436,9 @@ def hac_relabel_episode(
 def check_vectorised_reward(reward_fn: RewardFn, goal_dim: int, info=None) -> None:
     """Raise if ``reward_fn`` is not vectorised over leading axes (SB3 issue #1337).
 
-    Calls ``reward_fn`` on goals of shape ``(7, goal_dim)`` and ``(2, m, goal_dim)`` (``m != goal_dim``,
-    so that reducing the wrong axis is caught) and checks that the rewards have shape ``(7,)``
-    and ``(2, m)``, and that the 3-d call agrees row by row with the same goals flattened.
+    Calls ``reward_fn`` on goals of shape ``(n, goal_dim)`` and ``(2, m, goal_dim)`` (``n, m != goal_dim``,
+    so that reducing the wrong axis is caught) and checks that the rewards have shape ``(n,)``
+    and ``(2, m)``, and that each call agrees row by row with the same goals flattened.
 
     Raises:
         TypeError: ``reward_fn`` raised on batched input.
@@ -436,8 +447,10 @@ def check_vectorised_reward(reward_fn: RewardFn, goal_dim: int, info=None) -> No
     if isinstance(goal_dim, bool) or not isinstance(goal_dim, (int, np.integer)) or goal_dim < 1:
         raise ValueError(f"check_vectorised_reward: goal_dim must be a positive int, got {goal_dim!r}")
     rng = np.random.default_rng(0)
+    # Leading sizes differ from goal_dim, so that reducing the wrong axis changes the shape.
+    n = 7 if goal_dim != 7 else 5
     m = 3 if goal_dim != 3 else 4
-    for lead in ((7,), (2, m)):
+    for lead in ((n,), (2, m)):
         achieved = rng.uniform(-1.0, 1.0, size=(*lead, goal_dim)).astype(np.float32)
         desired = achieved + rng.uniform(-1.0, 1.0, size=achieved.shape).astype(np.float32)
         desired.reshape(-1, goal_dim)[::2] = achieved.reshape(-1, goal_dim)[::2]  # half the rows: reached
@@ -445,8 +458,9 @@ def check_vectorised_reward(reward_fn: RewardFn, goal_dim: int, info=None) -> No
             reward = np.asarray(reward_fn(achieved, desired, info))
         except Exception as exc:  # any failure on a batch is the user error we report
             raise TypeError(
-                f"reward_fn(achieved_goal, desired_goal, info) failed on goals of shape {achieved.shape}: "
-                f"{type(exc).__name__}: {exc}. It must accept batches (..., goal_dim)"
+                f"reward_fn(achieved_goal, desired_goal, info) failed on a batch of goals of shape "
+                f"{achieved.shape}; it must accept batches (..., goal_dim). The error was "
+                f"{type(exc).__name__}: {exc}"
             ) from exc
         if reward.shape != lead:
             raise ValueError(
@@ -454,10 +468,13 @@ def check_vectorised_reward(reward_fn: RewardFn, goal_dim: int, info=None) -> No
                 f"{reward.shape}, expected {lead}. Reduce over the goal axis only, e.g. "
                 "np.linalg.norm(a - d, axis=-1) (SB3 issue #1337)"
             )
-        flat = np.asarray(reward_fn(achieved.reshape(-1, goal_dim), desired.reshape(-1, goal_dim), info))
-        if flat.shape != (int(np.prod(lead)),) or not np.allclose(flat.reshape(lead), reward, equal_nan=True):
-            raise ValueError(
-                f"reward_fn gives different rewards for the same goals shaped {achieved.shape} and "
-                f"flattened to {(int(np.prod(lead)), goal_dim)} (got shape {flat.shape}): each row's reward "
-                "must depend on that row only"
-            )
+        # Same goals, flattened to (N, goal_dim), and only its first 3 rows: same rewards per row?
+        a2, d2 = achieved.reshape(-1, goal_dim), desired.reshape(-1, goal_dim)
+        for k in (a2.shape[0], 3):
+            part = np.asarray(reward_fn(a2[:k], d2[:k], info))
+            if part.shape != (k,) or not np.allclose(part, reward.reshape(-1)[:k], equal_nan=True):
+                raise ValueError(
+                    f"reward_fn gives rows {list(range(k))} of a batch shaped {achieved.shape} other rewards "
+                    f"when called on those rows alone as shape {(k, goal_dim)} (got shape {part.shape}): "
+                    "each row's reward must depend on that row only"
+                )

@@ -4,14 +4,14 @@ Every network is goal-conditioned in the simplest possible way: its input is the
 concatenation ``[obs, goal]`` (the critic: ``[obs, action, goal]``). A learner that is
 not goal-conditioned uses ``goal_dim = 0``; a ``(B, 0)`` tensor concatenates to nothing.
 
-=========================  =======================  ======================================
-Network                    ``forward(...)``          returns
-=========================  =======================  ======================================
-:class:`DeterministicActor`  ``(obs, goal)``           action ``(B, act_dim)`` inside the bounds
-:class:`SquashedGaussianActor`  ``(obs, goal)``        action ``(B, act_dim)``, log-prob ``(B,)``
-:class:`Critic`             ``(obs, action, goal)``   Q ``(B,)``  (flat, *not* ``(B, 1)``)
-:class:`DiscreteCritic`     ``(obs, goal)``           Q ``(B, n_actions)``, one per option
-=========================  =======================  ======================================
+==============================  =========================  ==========================================
+network                         ``forward(...)``           returns
+==============================  =========================  ==========================================
+:class:`DeterministicActor`     ``(obs, goal)``            action ``(B, act_dim)`` inside the bounds
+:class:`SquashedGaussianActor`  ``(obs, goal)``            action ``(B, act_dim)``, log-prob ``(B,)``
+:class:`Critic`                 ``(obs, action, goal)``    Q ``(B,)`` (flat, *not* ``(B, 1)``)
+:class:`DiscreteCritic`         ``(obs, goal)``            Q ``(B, n_actions)``, one per option
+==============================  =========================  ==========================================
 
 **Bounded actions.** A box ``[low, high]`` is reached with a tanh squash::
 
@@ -47,14 +47,16 @@ FINAL_INIT = 3e-3
 starts near the middle of its box and a bounded critic starts at ``q_init``."""
 
 
-def mlp(in_dim: int, hidden: tuple[int, ...], out_dim: int, activation: type[nn.Module] = nn.ReLU) -> nn.Sequential:
+def mlp(
+    in_dim: int, hidden: tuple[int, ...], out_dim: int, activation: type[nn.Module] = nn.ReLU
+) -> nn.Sequential:
     """``Linear -> activation`` for each hidden width, then a plain ``Linear`` to ``out_dim``.
 
     The last layer is initialised small (:data:`FINAL_INIT`), so the output starts near 0.
     """
     layers: list[nn.Module] = []
     sizes = [in_dim, *hidden]
-    for a, b in zip(sizes[:-1], sizes[1:]):
+    for a, b in zip(sizes[:-1], sizes[1:], strict=True):
         layers += [nn.Linear(a, b), activation()]
     last = nn.Linear(sizes[-1], out_dim)
     nn.init.uniform_(last.weight, -FINAL_INIT, FINAL_INIT)
@@ -72,7 +74,9 @@ def check_bounds(low, high) -> tuple[np.ndarray, np.ndarray]:
     low = np.asarray(low, dtype=np.float32)
     high = np.asarray(high, dtype=np.float32)
     if low.ndim != 1 or low.shape != high.shape or low.size == 0:
-        raise ValueError(f"action_low and action_high must be 1-D of equal length; got shapes {low.shape} and {high.shape}")
+        raise ValueError(
+            f"action_low and action_high must be 1-D of equal length; got shapes {low.shape} and {high.shape}"
+        )
     if not (np.all(np.isfinite(low)) and np.all(np.isfinite(high))):
         raise ValueError(f"action bounds must be finite; got low={low}, high={high}")
     if np.any(low >= high):
@@ -83,7 +87,9 @@ def check_bounds(low, high) -> tuple[np.ndarray, np.ndarray]:
 class DeterministicActor(nn.Module):
     """``pi(s, g) = tanh(mlp([s, g])) * half_range + mid``: a deterministic action in the box."""
 
-    def __init__(self, obs_dim: int, goal_dim: int, action_low, action_high, hidden: tuple[int, ...] = (64, 64, 64)):
+    def __init__(
+        self, obs_dim: int, goal_dim: int, action_low, action_high, hidden: tuple[int, ...] = (64, 64, 64)
+    ):
         super().__init__()
         low, high = check_bounds(action_low, action_high)
         self.net = mlp(obs_dim + goal_dim, tuple(hidden), low.size)
@@ -163,7 +169,9 @@ def bounded_q_offset(q_bound: float, q_init: float) -> float:
     Needs ``-q_bound < q_init < 0`` (the initial value must lie strictly inside the range).
     """
     if not (q_bound > 0 and -q_bound < q_init < 0):
-        raise ValueError(f"need q_bound > 0 and -q_bound < q_init < 0; got q_bound={q_bound}, q_init={q_init}")
+        raise ValueError(
+            f"need q_bound > 0 and -q_bound < q_init < 0; got q_bound={q_bound}, q_init={q_init}"
+        )
     return -math.log(q_bound / (-q_init) - 1)
 
 
@@ -216,7 +224,10 @@ def to_tensor(x, device: torch.device) -> torch.Tensor:
     """A float32 tensor on ``device`` from a numpy array, a list or a tensor (no copy when possible)."""
     if isinstance(x, torch.Tensor):
         return x.to(device=device, dtype=torch.float32)
-    return torch.as_tensor(np.asarray(x, dtype=np.float32), device=device)
+    x = np.asarray(x, dtype=np.float32)
+    if not x.flags.writeable:  # torch warns on read-only memory; copy instead
+        x = x.copy()
+    return torch.as_tensor(x, device=device)
 
 
 def obs_goal_arrays(obs, goal, obs_dim: int, goal_dim: int) -> tuple[np.ndarray, np.ndarray, bool]:
@@ -226,22 +237,26 @@ def obs_goal_arrays(obs, goal, obs_dim: int, goal_dim: int) -> tuple[np.ndarray,
     input was one unbatched observation). ``goal`` may be ``None`` when ``goal_dim == 0``.
     Raises ``ValueError`` naming the expected shapes.
     """
-    obs = np.asarray(obs, dtype=np.float32)
+    obs = np.array(obs, dtype=np.float32)  # a fresh (writeable) copy: cheap, and torch-safe
     single = obs.ndim == 1
     if obs.ndim not in (1, 2) or obs.shape[-1] != obs_dim:
         raise ValueError(f"obs must have shape ({obs_dim},) or (B, {obs_dim}); got {obs.shape}")
     if goal is None and goal_dim == 0:
         goal = np.zeros((*obs.shape[:-1], 0), dtype=np.float32)
-    goal = np.asarray(goal, dtype=np.float32)
+    goal = np.array(goal, dtype=np.float32)
     expected = (goal_dim,) if single else (obs.shape[0], goal_dim)
     if goal.shape != expected:
-        raise ValueError(f"goal must have shape {expected} to match obs of shape {obs.shape}; got {goal.shape}")
+        raise ValueError(
+            f"goal must have shape {expected} to match obs of shape {obs.shape}; got {goal.shape}"
+        )
     if single:
         obs, goal = obs[None], goal[None]
     return obs, goal, single
 
 
-def batch_tensors(batch: Mapping, shapes: Mapping[str, tuple[int, ...]], device: torch.device) -> dict[str, torch.Tensor]:
+def batch_tensors(
+    batch: Mapping, shapes: Mapping[str, tuple[int, ...]], device: torch.device
+) -> dict[str, torch.Tensor]:
     """Convert the named entries of a replay batch to float32 tensors, checking their shapes.
 
     ``shapes`` maps a key to the trailing shape expected after the batch dimension, e.g.
@@ -260,7 +275,9 @@ def batch_tensors(batch: Mapping, shapes: Mapping[str, tuple[int, ...]], device:
             raise ValueError(f"batch is missing {key!r}; expected keys {sorted(shapes)}")
         value = to_tensor(batch[key], device)
         if tuple(value.shape) != (size, *trailing):
-            raise ValueError(f"batch[{key!r}] must have shape {(size, *trailing)} (B={size}); got {tuple(value.shape)}")
+            raise ValueError(
+                f"batch[{key!r}] must have shape {(size, *trailing)} (B={size}); got {tuple(value.shape)}"
+            )
         out[key] = value
     return out
 
@@ -273,5 +290,5 @@ def adam(params, lr: float, device: torch.device) -> torch.optim.Adam:
 @torch.no_grad()
 def polyak_update(target: nn.Module, source: nn.Module, tau: float) -> None:
     """``theta_target <- (1 - tau) * theta_target + tau * theta``, in place, for every parameter."""
-    for p_target, p in zip(target.parameters(), source.parameters()):
+    for p_target, p in zip(target.parameters(), source.parameters(), strict=True):
         p_target.lerp_(p, tau)

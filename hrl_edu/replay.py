@@ -165,7 +165,9 @@ class EpisodeReplay:
         dtypes = dict(dtypes or {})
         unknown = sorted(set(dtypes) - set(fields))
         if unknown:
-            raise ValueError(f"EpisodeReplay: dtypes names unknown fields {unknown}; fields are {sorted(fields)}")
+            raise ValueError(
+                f"EpisodeReplay: dtypes names unknown fields {unknown}; fields are {sorted(fields)}"
+            )
         self.capacity = int(capacity)
         self.fields: dict[str, tuple[int, ...]] = {str(k): _as_shape(k, v) for k, v in fields.items()}
         self.dtypes: dict[str, np.dtype] = {k: np.dtype(dtypes.get(k, np.float32)) for k in self.fields}
@@ -199,7 +201,12 @@ class EpisodeReplay:
     @property
     def nbytes(self) -> int:
         """Bytes of preallocated storage (fixed for the life of the buffer)."""
-        return sum(a.nbytes for a in self.data.values()) + self.ep_start.nbytes + self.ep_len.nbytes + self.valid.nbytes
+        return (
+            sum(a.nbytes for a in self.data.values())
+            + self.ep_start.nbytes
+            + self.ep_len.nbytes
+            + self.valid.nbytes
+        )
 
     def __repr__(self) -> str:
         return (
@@ -273,9 +280,13 @@ class EpisodeReplay:
         lengths = {k: (np.shape(v)[0] if np.ndim(v) > 0 else None) for k, v in episode.items()}
         T = next(iter(lengths.values()))
         if T is None or any(n != T for n in lengths.values()):
-            raise ValueError(f"add_episode: every field needs the same leading length T; got lengths {lengths}")
+            raise ValueError(
+                f"add_episode: every field needs the same leading length T; got lengths {lengths}"
+            )
         if T == 0:
-            raise ValueError("add_episode: the episode is empty (T=0); an episode needs at least one transition")
+            raise ValueError(
+                "add_episode: the episode is empty (T=0); an episode needs at least one transition"
+            )
         if T > self.capacity:
             raise ValueError(
                 f"add_episode: episode length T={T} exceeds capacity={self.capacity}; "
@@ -340,7 +351,9 @@ class EpisodeReplay:
         finished yet.
         """
         if not isinstance(rng, np.random.Generator):
-            raise TypeError(f"rng must be a numpy Generator (np.random.default_rng(seed)), got {type(rng).__name__}")
+            raise TypeError(
+                f"rng must be a numpy Generator (np.random.default_rng(seed)), got {type(rng).__name__}"
+            )
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
             raise ValueError(f"sample_indices: n must be a non-negative int, got {n!r}")
         if self._n_valid == 0:
@@ -357,7 +370,9 @@ class EpisodeReplay:
         unknown = [k for k in names if k not in self.data]
         if unknown:
             raise ValueError(f"gather: unknown fields {unknown}; this buffer stores {list(self.fields)}")
-        return {k: self.data[k][idx] for k in names}
+        idx = np.asarray(idx)
+        # np.take along axis 0 is the same as data[k][idx], about twice as fast for 2-d fields.
+        return {k: np.take(self.data[k], idx, axis=0) for k in names}
 
     def check_invariants(self) -> None:
         """Raise ``RuntimeError`` if the bookkeeping is inconsistent (an O(capacity) debug check).
@@ -378,7 +393,9 @@ class EpisodeReplay:
         offset = (idx - s) % self.capacity
         if np.any(offset >= n):
             raise RuntimeError("a valid slot lies outside the episode its ep_start/ep_len describe")
-        if not (np.array_equal(self.ep_start[s], s) and np.array_equal(self.ep_len[s], n) and self.valid[s].all()):
+        if not (
+            np.array_equal(self.ep_start[s], s) and np.array_equal(self.ep_len[s], n) and self.valid[s].all()
+        ):
             raise RuntimeError("a valid slot's episode start slot disagrees about the episode")
         last = (s + n - 1) % self.capacity
         if not (np.array_equal(self.ep_start[last], s) and self.valid[last].all()):
@@ -412,8 +429,14 @@ class EpisodeReplay:
     def load_state_dict(self, state: Mapping) -> None:
         """Restore a :meth:`state_dict`; capacity, fields and dtypes must match this buffer."""
         if state.get("version") != _STATE_VERSION:
-            raise ValueError(f"load_state_dict: state version {state.get('version')!r}, expected {_STATE_VERSION}")
-        theirs = (int(state["capacity"]), {k: tuple(v) for k, v in state["fields"].items()}, dict(state["dtypes"]))
+            raise ValueError(
+                f"load_state_dict: state version {state.get('version')!r}, expected {_STATE_VERSION}"
+            )
+        theirs = (
+            int(state["capacity"]),
+            {k: tuple(v) for k, v in state["fields"].items()},
+            dict(state["dtypes"]),
+        )
         ours = (self.capacity, self.fields, {k: v.str for k, v in self.dtypes.items()})
         if theirs != ours:
             raise ValueError(

@@ -203,8 +203,12 @@ class SAC:
         #    target critics (fights over-estimation), and the entropy bonus -alpha log pi.
         with torch.no_grad():
             next_action, next_log_prob = self.actor(next_obs, goal, generator=self.torch_rng)
-            q_next = torch.min(self.q1_target(next_obs, next_action, goal), self.q2_target(next_obs, next_action, goal))
-            y = td_target(b["reward"], b["terminated"], q_next - alpha * next_log_prob, cfg.gamma, self.target_clip)
+            q_next = torch.min(
+                self.q1_target(next_obs, next_action, goal), self.q2_target(next_obs, next_action, goal)
+            )
+            y = td_target(
+                b["reward"], b["terminated"], q_next - alpha * next_log_prob, cfg.gamma, self.target_clip
+            )
 
         # 2. Both critics regress onto the same target.
         q1, q2 = self.q1(obs, b["action"], goal), self.q2(obs, b["action"], goal)
@@ -331,7 +335,9 @@ class DiscreteSAC:
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(seed)
             self.policy = mlp(obs_dim, cfg.hidden, n_actions)  # logits
-            self.critics = nn.ModuleList([DiscreteCritic(obs_dim, 0, n_actions, cfg.hidden) for _ in range(2)])
+            self.critics = nn.ModuleList(
+                [DiscreteCritic(obs_dim, 0, n_actions, cfg.hidden) for _ in range(2)]
+            )
         self.policy.to(self.device)
         self.critics.to(self.device)
         self.critics_target = copy.deepcopy(self.critics).requires_grad_(False)
@@ -366,7 +372,13 @@ class DiscreteSAC:
     def update(self, batch) -> dict[str, float]:
         """One step each on the critics, the policy and alpha, then the Polyak step."""
         cfg = self.config
-        spec = {"obs": (self.obs_dim,), "action": (), "reward": (), "next_obs": (self.obs_dim,), "terminated": ()}
+        spec = {
+            "obs": (self.obs_dim,),
+            "action": (),
+            "reward": (),
+            "next_obs": (self.obs_dim,),
+            "terminated": (),
+        }
         if "discount" in batch:
             spec["discount"] = ()
         b = batch_tensors(batch, spec, self.device)
@@ -382,7 +394,9 @@ class DiscreteSAC:
         # 1. Soft value of s' as an exact expectation over the N actions.
         with torch.no_grad():
             next_log_pi = self.policy(b["next_obs"]).log_softmax(-1)
-            v_next = (next_log_pi.exp() * (self._q(self.critics_target, b["next_obs"]) - alpha * next_log_pi)).sum(-1)
+            v_next = (
+                next_log_pi.exp() * (self._q(self.critics_target, b["next_obs"]) - alpha * next_log_pi)
+            ).sum(-1)
             y = td_target(b["reward"], b["terminated"], v_next, discount)
 
         # 2. Critics: only the Q of the action actually taken is regressed.

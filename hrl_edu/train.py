@@ -358,12 +358,11 @@ def apply_overrides(sections: dict, train_cfg: TrainConfig, overrides: dict[str,
         sec, cfg = targets[0]
         hints = typing.get_type_hints(type(cfg))
         try:
-            value = _parse_value(text, getattr(cfg, name), hints.get(name))
+            setattr(cfg, name, _parse_value(text, getattr(cfg, name), hints.get(name)))
+            if hasattr(cfg, "__post_init__"):
+                cfg.__post_init__()
         except ValueError as exc:
             raise ValueError(f"--set {key}={text}: {exc}") from None
-        setattr(cfg, name, value)
-        if hasattr(cfg, "__post_init__"):
-            cfg.__post_init__()
 
 
 # -------------------------------------------------------------------------------------------------
@@ -425,13 +424,22 @@ def _write_metrics(path: Path, rows: list[dict]) -> None:
     os.replace(tmp, path)
 
 
+def _number(text: str | None):
+    if text in ("", None):
+        return float("nan")
+    try:
+        return int(text)
+    except ValueError:
+        return float(text)
+
+
 def read_metrics(run_dir: str | Path) -> list[dict[str, float]]:
-    """The rows of a run's metrics.csv as dicts of floats (empty cells become NaN)."""
+    """The rows of a run's metrics.csv as dicts of numbers (ints stay ints; empty cells become NaN)."""
     path = Path(run_dir) / "metrics.csv"
     if not path.exists():
         raise FileNotFoundError(f"{path} does not exist: not a run directory, or no evaluation yet")
     with path.open() as fh:
-        return [{k: float(v) if v not in ("", None) else float("nan") for k, v in row.items()} for row in csv.DictReader(fh)]
+        return [{k: _number(v) for k, v in row.items()} for row in csv.DictReader(fh)]
 
 
 def _sections_to_json(sections: dict) -> dict:

@@ -57,7 +57,9 @@ def test_bounded_critic_stays_in_range_and_starts_at_q_init(H):
         assert q0.shape == (256,)
         assert torch.allclose(q0, torch.full_like(q0, -0.067), atol=0.01)  # last layer starts ~0
         for scale in (1e2, 1e4, 1e6):
-            q = critic(scale * torch.randn(256, OBS), scale * torch.randn(256, ACT), scale * torch.randn(256, GOAL))
+            q = critic(
+                scale * torch.randn(256, OBS), scale * torch.randn(256, ACT), scale * torch.randn(256, GOAL)
+            )
             assert torch.all(q >= -H) and torch.all(q <= 0)
         for w in critic.parameters():  # even with weights blown up, the sigmoid keeps Q in range
             w.mul_(1e3)
@@ -88,7 +90,8 @@ def test_squashed_gaussian_log_prob_matches_torch_distributions():
 
 
 @pytest.mark.parametrize(
-    "low, high", [([0.0], [0.0]), ([1.0, 0.0], [0.0, 1.0]), ([0.0], [np.inf]), ([0.0, 0.0], [1.0]), ([[0.0]], [[1.0]])]
+    "low, high",
+    [([0.0], [0.0]), ([1.0, 0.0], [0.0, 1.0]), ([0.0], [np.inf]), ([0.0, 0.0], [1.0]), ([[0.0]], [[1.0]])],
 )
 def test_bad_action_bounds_raise(low, high):
     with pytest.raises(ValueError, match="action"):
@@ -141,8 +144,8 @@ def test_ddpg_actor_step_does_not_touch_the_critic():
     before = [p.clone() for p in learner.critic.parameters()]
     actor_before = [p.clone() for p in learner.actor.parameters()]
     learner.update(make_batch())
-    assert all(torch.equal(a, b) for a, b in zip(before, learner.critic.parameters()))
-    assert not all(torch.equal(a, b) for a, b in zip(actor_before, learner.actor.parameters()))
+    assert all(torch.equal(a, b) for a, b in zip(before, learner.critic.parameters(), strict=True))
+    assert not all(torch.equal(a, b) for a, b in zip(actor_before, learner.actor.parameters(), strict=True))
     assert all(p.requires_grad for p in learner.critic.parameters())  # unfrozen again
 
 
@@ -189,8 +192,10 @@ def test_discrete_sac_alpha_falls_above_target_and_rises_below():
 def test_actions_always_within_bounds(low, width, obs_scale, explore, name):
     low = np.array(low, np.float32)
     high = (low + np.float32(width)).astype(np.float32)
-    cls, cfg = (DDPG, DDPGConfig(hidden=(8,), random_action_prob=0.5)) if name == "ddpg" else (SAC, SACConfig(hidden=(8,)))
-    learner = cls(OBS, GOAL, low, high, cfg, seed=1)
+    if name == "ddpg":
+        learner = DDPG(OBS, GOAL, low, high, DDPGConfig(hidden=(8,), random_action_prob=0.5), seed=1)
+    else:
+        learner = SAC(OBS, GOAL, low, high, SACConfig(hidden=(8,)), seed=1)
     obs = obs_scale * np.random.default_rng(0).normal(size=(16, OBS))
     goal = np.ones((16, GOAL))
     for a in (learner.act(obs, goal, explore=explore), learner.act(obs[0], goal[0], explore=explore)[None]):
@@ -206,7 +211,11 @@ def test_greedy_actions_are_deterministic_and_batch_consistent(name):
     assert greedy.shape == (8, ACT)
     np.testing.assert_array_equal(greedy, learner.act(obs, goal, explore=False))
     np.testing.assert_array_equal(greedy, twin.act(obs, goal, explore=False))  # same seed, same nets
-    np.testing.assert_allclose(np.stack([learner.act(o, g, explore=False) for o, g in zip(obs, goal)]), greedy, atol=1e-6)
+    np.testing.assert_allclose(
+        np.stack([learner.act(o, g, explore=False) for o, g in zip(obs, goal, strict=True)]),
+        greedy,
+        atol=1e-6,
+    )
     assert learner.act(obs[0], goal[0], explore=False).shape == (ACT,)
     assert not np.array_equal(learner.act(obs, goal, explore=True), greedy)
 
@@ -235,7 +244,8 @@ def test_goal_dim_zero_and_torch_batches_work():
     assert learner.act(np.zeros(OBS), None, explore=False).shape == (ACT,)
     batch = {k: torch.as_tensor(v) for k, v in make_batch(goal_dim=0).items() if k != "goal"}
     info = learner.update(batch)
-    assert set(info) >= {"critic_loss", "actor_loss", "q_mean"} and all(math.isfinite(v) for v in info.values())
+    assert set(info) >= {"critic_loss", "actor_loss", "q_mean"}
+    assert all(math.isfinite(v) for v in info.values())
 
 
 # ----------------------------------------------------------------------------- save / load
@@ -259,7 +269,9 @@ def test_save_load_resumes_identically(name):
     resumed.load_state_dict(state)
     obs, goal = make_batch(16)["obs"], make_batch(16)["goal"]
     for explore in (False, True, True):
-        np.testing.assert_array_equal(learner.act(obs, goal, explore=explore), resumed.act(obs, goal, explore=explore))
+        np.testing.assert_array_equal(
+            learner.act(obs, goal, explore=explore), resumed.act(obs, goal, explore=explore)
+        )
     assert learner.update(make_batch(seed=5)) == resumed.update(make_batch(seed=5))
     np.testing.assert_array_equal(learner.act(obs, goal, explore=True), resumed.act(obs, goal, explore=True))
 
@@ -287,13 +299,17 @@ def test_discrete_sac_save_load_resumes_identically():
 
 
 def discrete_batch(n_actions, n=64, seed=0, rewarded=None, discount=None, terminated=1.0):
+    """Random obs and rewards; or, with ``rewarded=k``, a bandit: one fixed obs, reward 1 for arm k."""
     rng = np.random.default_rng(seed)
-    obs = make_batch(n, seed=seed)["obs"] if rewarded is None else np.zeros((n, OBS), np.float32)
     action = rng.integers(0, n_actions, n)
+    if rewarded is None:
+        obs, reward = make_batch(n, seed=seed)["obs"], rng.normal(size=n).astype(np.float32)
+    else:
+        obs, reward = np.zeros((n, OBS), np.float32), (action == rewarded).astype(np.float32)
     batch = {
         "obs": obs,
         "action": action.astype(np.float32),
-        "reward": (action == rewarded).astype(np.float32) if rewarded is not None else rng.normal(size=n).astype(np.float32),
+        "reward": reward,
         "next_obs": obs,
         "terminated": np.full(n, terminated, np.float32),
     }
@@ -306,7 +322,7 @@ def discrete_batch(n_actions, n=64, seed=0, rewarded=None, discount=None, termin
 def test_discrete_sac_learns_a_two_armed_bandit(good_arm):
     learner = DiscreteSAC(OBS, 2, DiscreteSACConfig(hidden=SMALL), seed=0)
     batch = discrete_batch(2, rewarded=good_arm)
-    for _ in range(200):
+    for _ in range(150):
         info = learner.update(batch)
     assert learner.act(np.zeros(OBS), explore=False) == good_arm
     assert isinstance(learner.act(np.zeros(OBS), explore=True), int)
@@ -320,14 +336,19 @@ def test_discrete_sac_respects_the_discount_key():
     # discount == gamma everywhere is the same as leaving the key out
     a, b = DiscreteSAC(OBS, 2, cfg, seed=0), DiscreteSAC(OBS, 2, cfg, seed=0)
     for _ in range(3):
-        assert a.update(discrete_batch(2, terminated=0.0)) == b.update(discrete_batch(2, terminated=0.0, discount=0.9))
+        without_key, with_key = (
+            discrete_batch(2, terminated=0.0),
+            discrete_batch(2, terminated=0.0, discount=0.9),
+        )
+        assert a.update(without_key) == b.update(with_key)
     # a self-loop with reward 1 and no termination: Q -> r with discount 0, Q grows beyond r with gamma
     q = {}
     for discount in (0.0, None):
-        learner = DiscreteSAC(OBS, 2, DiscreteSACConfig(hidden=SMALL, gamma=0.9, autotune=False, alpha_init=1e-3))
+        fast = DiscreteSACConfig(hidden=SMALL, gamma=0.9, tau=0.5, autotune=False, alpha_init=1e-3)
+        learner = DiscreteSAC(OBS, 2, fast)
         batch = discrete_batch(2, rewarded=None, discount=discount, terminated=0.0)
         batch["reward"] = np.ones_like(batch["reward"])
-        for _ in range(300):
+        for _ in range(100):
             q[discount] = learner.update(batch)["q_mean"]
     assert q[0.0] == pytest.approx(1.0, abs=0.05)
     assert q[None] > 1.5

@@ -95,7 +95,9 @@ def test_episode_strategy_stays_inside_the_episode_and_covers_it():
     assert np.array_equal(kg, k)
     assert np.all((tg >= 0) & (tg < np.asarray(LENGTHS)[k]))
     assert np.any(tg < t)  # unlike `future`, earlier goals are allowed
-    assert set(zip(kg.tolist(), tg.tolist(), strict=True)) == {(e, s) for e, T in enumerate(LENGTHS) for s in range(T)}
+    assert set(zip(kg.tolist(), tg.tolist(), strict=True)) == {
+        (e, s) for e, T in enumerate(LENGTHS) for s in range(T)
+    }
 
 
 def test_future_follows_an_episode_that_wraps_around_the_ring():
@@ -143,8 +145,14 @@ def test_n_sampled_goal_zero_leaves_the_batch_untouched():
     batch = her.sample_her_batch(buf, 512, must_not_be_called, np.random.default_rng(5), n_sampled_goal=0)
     idx = buf.sample_indices(512, np.random.default_rng(5))  # the same draw
     assert not batch["her_mask"].any()
-    for key, field in [("obs", "obs"), ("goal", "desired_goal"), ("action", "action"), ("reward", "reward"),
-                       ("next_obs", "next_obs"), ("terminated", "terminated")]:
+    for key, field in [
+        ("obs", "obs"),
+        ("goal", "desired_goal"),
+        ("action", "action"),
+        ("reward", "reward"),
+        ("next_obs", "next_obs"),
+        ("terminated", "terminated"),
+    ]:
         assert np.array_equal(batch[key], buf.data[field][idx]), key
 
 
@@ -170,7 +178,9 @@ def test_relabel_is_pure_and_keeps_the_stored_terminated_flag_by_default():
     rows = buf.gather(idx)
     before = {k: v.copy() for k, v in rows.items()}
     mask = np.arange(64) % 2 == 0
-    final = buf.data["next_achieved_goal"][her.final_goal_indices(idx, buf.ep_start, buf.ep_len, buf.capacity)]
+    final = buf.data["next_achieved_goal"][
+        her.final_goal_indices(idx, buf.ep_start, buf.ep_len, buf.capacity)
+    ]
     out = her.relabel(rows, final, mask, reward_fn)
     for k in rows:
         assert np.array_equal(rows[k], before[k]), f"relabel mutated its input {k!r}"
@@ -195,8 +205,15 @@ def test_learner_batch_is_float32_with_the_documented_shapes():
     T = 10
     buf.add_episode({n: np.ones((T, *s)) for n, s in buf.fields.items()})
     batch = her.sample_her_batch(buf, 32, reward_fn, np.random.default_rng(0))
-    shapes = {"obs": (32, 4), "goal": (32, 2), "action": (32, 3), "reward": (32,), "next_obs": (32, 4),
-              "terminated": (32,), "her_mask": (32,)}
+    shapes = {
+        "obs": (32, 4),
+        "goal": (32, 2),
+        "action": (32, 3),
+        "reward": (32,),
+        "next_obs": (32, 4),
+        "terminated": (32,),
+        "her_mask": (32,),
+    }
     assert {k: v.shape for k, v in batch.items()} == shapes
     assert all(v.dtype == np.float32 for k, v in batch.items() if k != "her_mask")
     assert batch["her_mask"].dtype == bool
@@ -437,6 +454,15 @@ def test_check_vectorised_reward_catches_a_wrong_axis_and_a_per_row_function():
 
     with pytest.raises(TypeError, match=r"shape \(7, 2\)"):
         her.check_vectorised_reward(per_row, goal_dim=2)
+
+
+def test_check_vectorised_reward_catches_rows_that_depend_on_each_other():
+    def batch_normalised(achieved, desired, info=None):
+        d = np.abs(achieved - desired).max(-1)
+        return -d / d.max()  # right shape, but a row's reward depends on the other rows
+
+    with pytest.raises(ValueError, match="depend on that row only"):
+        her.check_vectorised_reward(batch_normalised, goal_dim=2)
 
 
 def test_relabel_reports_a_non_vectorised_reward_fn():

@@ -1,0 +1,157 @@
+"""The training loop and run directories: reproducible, resumable, loadable, with clear errors."""
+
+import csv
+import json
+import subprocess
+import sys
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium import spaces
+
+from hrl_edu import train
+from hrl_edu.envs.base import success_reward
+
+TINY = {"hidden": "32,32", "learning_starts": "100", "batch_size": "32", "eval_episodes": "3", "eval_every": "200",
+        "buffer_size": "5000"}
+
+
+def _run(tmp_path, name="run", algo="sac-her", steps=400, seed=0, **extra):
+    return train.train(algo, "PointReach-v0", steps=steps, seed=seed, out=tmp_path / name,
+                       overrides={**TINY, **extra}, progress=False)
+
+
+def _rows(path):
+    with open(path / "metrics.csv") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _without_wall(rows):
+    return [{k: v for k, v in r.items() if k != "wall_s"} for r in rows]
+
+
+@pytest.mark.parametrize("algo", ["sac-her", "sac", "ddpg-her", "ddpg"])
+def test_run_directory_contents(tmp_path, algo):
+    out = _run(tmp_path, algo=algo)
+    for name in ("config.json", "metrics.csv", "checkpoint.pt", "resume.pt"):
+        assert (out / name).exists(), name
+    rows = _rows(out)
+    assert [int(r["env_steps"]) for r in rows] == [200, 400]
+    for col in ("env_steps", "episodes", "eval_success_rate", "eval_return", "wall_s", "train_success_rate"):
+        assert col in rows[0]
+    assert "critic_loss" in rows[-1] and rows[-1]["critic_loss"] != ""
+    cfg = json.loads((out / "config.json").read_text())
+    assert cfg["train"]["algo"] == algo and cfg["commit"] and cfg["command"].startswith("hrl-edu train")
+
+
+def test_same_seed_same_metrics(tmp_path):
+    a = _rows(_run(tmp_path, "a", seed=3))
+    b = _rows(_run(tmp_path, "b", seed=3))
+    c = _rows(_run(tmp_path, "c", seed=4))
+    assert _without_wall(a) == _without_wall(b)
+    assert _without_wall(a) != _without_wall(c)
+
+
+def test_resume_continues_exactly(tmp_path):
+    full = _rows(_run(tmp_path, "full", steps=600))
+    part = _run(tmp_path, "part", steps=400)
+    train.train("sac-her", "PointReach-v0", steps=600, out=part, resume=True, progress=False)
+    resumed = _rows(part)
+    assert [r["env_steps"] for r in resumed] == ["200", "400", "600"]
+    assert _without_wall(resumed) == _without_wall(full)
+
+
+def test_load_run_from_directory_alone_gives_identical_actions(tmp_path):
+    out = _run(tmp_path)
+    run1, run2 = train.load_run(out), train.load_run(out)
+    env = run1.make_env()
+    obs, _ = env.reset(seed=0)
+    np.testing.assert_array_equal(run1.agent.act(obs), run2.agent.act(obs))
+    res = train.evaluate_run(out, episodes=2)
+    assert 0.0 <= res["eval_success_rate"] <= 1.0
+
+
+def test_eval_writes_a_video(tmp_path):
+    out = _run(tmp_path)
+    res = train.evaluate_run(out, episodes=1, video=tmp_path / "v.mp4")
+    assert (tmp_path / "v.mp4").stat().st_size > 1000 and res["video"].endswith("v.mp4")
+
+
+def test_cli_train_and_eval(tmp_path):
+    out = tmp_path / "cli"
+    sets = [x for k, v in TINY.items() for x in ("--set", f"{k}={v}")]
+    cmd = [sys.executable, "-m", "hrl_edu.cli", "train", "sac-her", "PointReach-v0", "--steps", "200",
+           "--out", str(out), "--quiet", *sets]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr[-2000:]
+    res = subprocess.run([sys.executable, "-m", "hrl_edu.cli", "eval", str(out), "--episodes", "2"],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0 and "eval_success_rate=" in res.stdout, res.stderr[-2000:]
+
+
+# -- bad input -------------------------------------------------------------------------------------
+
+
+def test_unknown_algorithm(tmp_path):
+    with pytest.raises(ValueError, match="unknown algorithm 'sac-hrr'; allowed: .*sac-her"):
+        train.train("sac-hrr", "PointReach-v0", out=tmp_path / "x")
+
+
+def test_unknown_set_key_lists_allowed(tmp_path):
+    with pytest.raises(ValueError, match="--set hiden: no such config field; allowed: .*sac.hidden"):
+        train.train("sac-her", "PointReach-v0", out=tmp_path / "x", overrides={"hiden": "64"})
+
+
+def test_bad_set_value(tmp_path):
+    with pytest.raises(ValueError, match="--set batch_size=many"):
+        train.train("sac-her", "PointReach-v0", out=tmp_path / "x", overrides={"batch_size": "many"})
+    with pytest.raises(ValueError, match="her_strategy"):
+        train.train("sac-her", "PointReach-v0", out=tmp_path / "x", overrides={"her_strategy": "past"})
+
+
+def test_run_directory_without_checkpoint(tmp_path):
+    (tmp_path / "r").mkdir()
+    with pytest.raises(FileNotFoundError, match="no config.json"):
+        train.load_run(tmp_path / "r")
+    (tmp_path / "r" / "config.json").write_text("{}")
+    with pytest.raises(FileNotFoundError, match="no checkpoint.pt"):
+        train.load_run(tmp_path / "r")
+    with pytest.raises(FileNotFoundError, match="does not exist"):
+        train.load_run(tmp_path / "nope")
+
+
+def test_corrupt_checkpoint_says_why(tmp_path):
+    out = _run(tmp_path)
+    (out / "checkpoint.pt").write_bytes(b"not a checkpoint")
+    with pytest.raises(ValueError, match="checkpoint.pt could not be loaded"):
+        train.load_run(out)
+
+
+def test_refuses_to_overwrite_a_run(tmp_path):
+    out = _run(tmp_path)
+    with pytest.raises(FileExistsError, match="--resume"):
+        train.train("sac-her", "PointReach-v0", out=out)
+
+
+class _FlatObsEnv(gym.Env):
+    observation_space = spaces.Box(-1, 1, (4,))
+    action_space = spaces.Box(-1, 1, (2,))
+
+
+class _NotVectorisedEnv(gym.Env):
+    observation_space = spaces.Dict({k: spaces.Box(-1, 1, (2,)) for k in ("observation", "achieved_goal", "desired_goal")})
+    action_space = spaces.Box(-1, 1, (2,))
+
+    def compute_reward(self, achieved, desired, info):
+        return float(success_reward(achieved, desired, np.full(2, 0.1)).reshape(-1)[0])  # one float: a common bug
+
+
+def test_non_dict_observation_space_is_refused():
+    with pytest.raises(ValueError, match="must be a Dict with keys"):
+        train.check_goal_env(_FlatObsEnv())
+
+
+def test_non_vectorised_compute_reward_is_detected():
+    with pytest.raises((TypeError, ValueError), match="vectori"):
+        train.check_goal_env(_NotVectorisedEnv())

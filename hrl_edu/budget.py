@@ -44,3 +44,16 @@ def output_dir(*parts: str):
     path = Path(os.environ.get("HRL_EDU_OUT", "runs")).joinpath(*parts)
     path.mkdir(parents=True, exist_ok=True)
     return path
+
+
+def data_path(*parts: str):
+    """A path inside the repository's ``data/`` (reference runs and checkpoints; see data/manifest.json)."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent / "data"
+    path = root.joinpath(*parts)
+    if not path.exists():
+        raise FileNotFoundError(
+            f"{path} does not exist: data/ ships with a clone of hrl-edu (regenerate with python tools/make_data.py)"
+        )
+    return path

@@ -44,3 +44,44 @@ def check_go_to_goal(policy, episodes: int = 20, seed: int = 0) -> bool:
     assert rate >= 0.9, f"success {rate:.2f} over {episodes} episodes; needs >= 0.9 (does the point stop at the goal?)"
     print(f"correct: success {rate:.2f} over {episodes} episodes")
     return True
+
+
+def check_td_target(fn) -> bool:
+    """Exercise 01: ``fn(reward, terminated, q_next, gamma)`` must equal r + gamma (1 - d) Q'."""
+    rng = np.random.default_rng(0)
+    r = -rng.integers(0, 2, 8).astype(np.float32)
+    d = rng.integers(0, 2, 8).astype(np.float32)
+    q = rng.uniform(-20, 0, 8).astype(np.float32)
+    ok, got = _attempt(fn, r, d, q, 0.98)
+    if not ok:
+        return False
+    want = r + 0.98 * (1 - d) * q
+    got = np.asarray(got, dtype=np.float64).reshape(-1)
+    assert got.shape == want.shape, f"expected shape {want.shape}; got {got.shape}"
+    bad = np.flatnonzero(~np.isclose(got, want, atol=1e-5))
+    assert not len(bad), (
+        f"wrong at rows {bad.tolist()}: e.g. r={r[bad[0]]}, terminated={d[bad[0]]}, q_next={q[bad[0]]:.3f} "
+        f"gives {want[bad[0]]:.3f}, you returned {got[bad[0]]:.3f} (no bootstrap after a terminal state)"
+    )
+    print("correct: r + gamma * (1 - terminated) * Q(s', a')")
+    return True
+
+
+def check_final_strategy(fn) -> bool:
+    """Exercise 02: ``fn(idx, ep_start, ep_len, capacity)`` returns each transition's episode-final slot."""
+    capacity = 10
+    ep_start = np.array([8, 8, 8, 8, 2, 2, 2, 5, 5, 8])  # episode at 8 wraps: slots 8, 9, 0, 1
+    ep_len = np.array([4, 4, 4, 4, 3, 3, 3, 2, 2, 4])
+    idx = np.array([0, 1, 2, 3, 4, 5, 6, 7, 8, 9])
+    ok, got = _attempt(fn, idx, ep_start, ep_len, capacity)
+    if not ok:
+        return False
+    want = (ep_start + ep_len - 1) % capacity
+    got = np.asarray(got).reshape(-1)
+    bad = np.flatnonzero(got != want)
+    assert not len(bad), (
+        f"slot {idx[bad[0]]} (episode starting at {ep_start[bad[0]]}, length {ep_len[bad[0]]}): expected "
+        f"{want[bad[0]]}, got {got[bad[0]]} (remember the ring wraps: take it modulo capacity)"
+    )
+    print("correct: the last slot of each transition's own episode, modulo the capacity")
+    return True

@@ -158,6 +158,8 @@ class FlatAgent:
         self.buffer = EpisodeReplay(loop.buffer_size, goal_fields(obs_dim, goal_dim, act_dim))
         self.rng = np.random.default_rng(seed + 1)  # random warm-up actions and batch sampling
         self.reward_fn = env.unwrapped.compute_reward
+        # relabelled terminals follow the task's rule (goal envs here do not end on success by default)
+        self.terminate_on_success = bool(getattr(env.unwrapped, "terminate_on_success", False))
         self.action_dtype = env.action_space.dtype
         self.env_steps = 0
 
@@ -218,6 +220,7 @@ class FlatAgent:
             self.rng,
             strategy=self.loop.her_strategy,
             n_sampled_goal=self.loop.n_sampled_goal,
+            terminate_on_success=self.terminate_on_success,
         )
         return self.learner.update(batch)
 
@@ -521,11 +524,13 @@ def train(
     resume: bool = False,
     progress: bool = True,
     env_kwargs: dict | None = None,
+    overwrite: bool = False,
 ) -> Path:
     """Train ``algo`` on ``env_id`` into the run directory ``out`` and return its path.
 
     ``overrides`` are ``--set`` pairs (strings, typed by the config field). ``resume=True``
-    continues the run found in ``out`` (its config wins; ``steps`` may extend it).
+    continues the run found in ``out`` (its config wins; ``steps`` may extend it);
+    ``overwrite=True`` deletes a run already in ``out`` first (tutorials re-run cells).
     """
     out = Path(out)
     spec = _algo(algo)
@@ -544,6 +549,9 @@ def train(
         if steps is not None:
             train_cfg.total_steps = steps
     else:
+        if overwrite and out.exists():
+            for name in ("config.json", "metrics.csv", "checkpoint.pt", "resume.pt"):
+                (out / name).unlink(missing_ok=True)
         if (out / "checkpoint.pt").exists() or (out / "metrics.csv").exists():
             raise FileExistsError(f"{out} already holds a run; pass --resume to continue it or choose another --out")
         env = make_env(env_id, **env_kwargs)

@@ -12,9 +12,10 @@ from hrl_edu import envs
 from hrl_edu.envs.point import ROOM_SIGNS, room_of
 
 ENV_IDS = envs.env_ids()
+POINT_IDS = ["hrl_edu/PointReach-v0", "hrl_edu/PointFourRooms-v0"]
 
 
-@pytest.fixture(params=ENV_IDS)
+@pytest.fixture(params=POINT_IDS)
 def env(request):
     e = gym.make(request.param)
     yield e
@@ -28,18 +29,22 @@ def test_gymnasium_env_checker_passes(env_id):
     e.close()
 
 
-def test_dict_observation_and_shapes(env):
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_dict_observation_and_shapes(env_id):
+    env = gym.make(env_id)
     obs, info = env.reset(seed=0)
     assert set(obs) == {"observation", "achieved_goal", "desired_goal"}
     assert obs["achieved_goal"].shape == obs["desired_goal"].shape == env.unwrapped.goal_threshold.shape
     assert "is_success" in info
 
 
-def test_stepped_reward_equals_compute_reward(env):
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_stepped_reward_equals_compute_reward(env_id):
+    env = gym.make(env_id)
     obs, _ = env.reset(seed=1)
-    rng = np.random.default_rng(0)
+    env.action_space.seed(0)
     for _ in range(200):
-        obs, r, term, trunc, info = env.step(rng.uniform(-1, 1, 2).astype(np.float32))
+        obs, r, term, trunc, info = env.step(env.action_space.sample())
         assert r == env.unwrapped.compute_reward(obs["achieved_goal"], obs["desired_goal"], info)
         assert info["is_success"] == float(r == 0.0)
         assert term is False  # goal envs do not terminate on success by default
@@ -47,11 +52,13 @@ def test_stepped_reward_equals_compute_reward(env):
             obs, _ = env.reset()
 
 
-def test_truncation_comes_from_time_limit_not_termination(env):
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_truncation_comes_from_time_limit_not_termination(env_id):
+    env = gym.make(env_id)
     env.reset(seed=0)
     steps, trunc = 0, False
     while not trunc:
-        _, _, term, trunc, _ = env.step(np.zeros(2, np.float32))
+        _, _, term, trunc, _ = env.step(np.zeros(env.action_space.shape, env.action_space.dtype))
         assert not term
         steps += 1
     assert steps == env.spec.max_episode_steps
@@ -113,7 +120,9 @@ def test_project_to_subgoal_vectorised():
     assert ev.project_to_subgoal(states).shape == (7, 3, 4)
 
 
-def test_seeded_reset_is_reproducible(env):
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_seeded_reset_is_reproducible(env_id):
+    env = gym.make(env_id)
     a, _ = env.reset(seed=42)
     b, _ = env.reset(seed=42)
     for k in a:

@@ -14,11 +14,27 @@ import gymnasium as gym
 
 from hrl_edu.envs.base import MujocoGoalEnv, success_reward
 
-#: name -> (entry point, max_episode_steps)
-ENV_SPECS = {
-    "PointReach-v0": ("hrl_edu.envs.point:PointReachEnv", 50),
-    "PointFourRooms-v0": ("hrl_edu.envs.point:PointFourRoomsEnv", 500),
-}
+#: modules of this package that define ``SPECS = {name: (entry point, max_episode_steps)}``
+_FAMILIES = ("point", "ant", "ur5", "causal", "arm", "pendulum")
+
+
+def _collect_specs() -> dict[str, tuple[str, int]]:
+    import importlib
+
+    specs: dict[str, tuple[str, int]] = {}
+    for family in _FAMILIES:
+        try:
+            module = importlib.import_module(f"hrl_edu.envs.{family}")
+        except ModuleNotFoundError as exc:
+            if exc.name != f"hrl_edu.envs.{family}":
+                raise
+            continue
+        specs.update(module.SPECS)
+    return specs
+
+
+#: name -> (entry point, max_episode_steps), gathered from the env family modules
+ENV_SPECS = _collect_specs()
 
 
 def _register() -> None:

@@ -22,6 +22,12 @@ from gymnasium import spaces
 
 from hrl_edu.envs.base import MujocoGoalEnv, box
 
+#: registered as hrl_edu/<name>: (entry point, max_episode_steps)
+SPECS = {
+    "PointReach-v0": ("hrl_edu.envs.point:PointReachEnv", 50),
+    "PointFourRooms-v0": ("hrl_edu.envs.point:PointFourRoomsEnv", 500),
+}
+
 #: the four rooms' signs (quadrants), in the order NE, NW, SW, SE
 ROOM_SIGNS = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
 

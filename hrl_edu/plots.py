@@ -1,0 +1,98 @@
+"""Learning curves with spread over seeds, and maps of the point-mass arenas.
+
+A claim about learning is a curve over several seeds with its spread, never one run::
+
+    plots.learning_curves({"SAC+HER": her_dirs, "SAC": flat_dirs})
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from hrl_edu.train import read_metrics
+
+
+def aligned(run_dirs: Sequence[str | Path], metric: str = "eval_success_rate", x: str = "env_steps"):
+    """Stack one metric of several runs on their common ``x`` values.
+
+    Runs evaluated on the same schedule share their env_steps; rows at other steps are dropped
+    (and a run lacking the metric raises, naming it). Returns (x values, array (runs, points)).
+    """
+    if not run_dirs:
+        raise ValueError("no run directories given")
+    series = []
+    for d in run_dirs:
+        rows = read_metrics(d)
+        if not rows or metric not in rows[0]:
+            have = sorted(rows[0]) if rows else []
+            raise ValueError(f"{d}: metrics.csv has no column {metric!r}; columns: {have}")
+        series.append({int(r[x]): r[metric] for r in rows})
+    common = sorted(set.intersection(*(set(s) for s in series)))
+    if not common:
+        raise ValueError(f"the runs share no {x} values: were they evaluated on the same schedule?")
+    return np.array(common), np.array([[s[c] for c in common] for s in series], dtype=float)
+
+
+def learning_curves(
+    groups: Mapping[str, Sequence[str | Path]],
+    metric: str = "eval_success_rate",
+    ax=None,
+    spread: str = "std",
+    title: str | None = None,
+):
+    """Mean over seeds with a shaded band (``std``, or ``minmax``) for each labelled group of runs."""
+    import matplotlib.pyplot as plt
+
+    if spread not in ("std", "minmax"):
+        raise ValueError(f"spread must be 'std' or 'minmax'; got {spread!r}")
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6, 3.5))
+    for label, dirs in groups.items():
+        xs, ys = aligned(dirs, metric)
+        mean = ys.mean(0)
+        lo, hi = (mean - ys.std(0), mean + ys.std(0)) if spread == "std" else (ys.min(0), ys.max(0))
+        (line,) = ax.plot(xs, mean, label=f"{label} (n={len(dirs)})")
+        ax.fill_between(xs, lo, hi, color=line.get_color(), alpha=0.2)
+    ax.set_xlabel("env steps")
+    ax.set_ylabel(metric.replace("_", " "))
+    if metric.endswith("success_rate"):
+        ax.set_ylim(-0.03, 1.03)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def final_table(groups: Mapping[str, Sequence[str | Path]], metric: str = "eval_success_rate") -> list[dict]:
+    """Last value of ``metric`` per group: mean, std, min, max and n (for a printed summary)."""
+    out = []
+    for label, dirs in groups.items():
+        _, ys = aligned(dirs, metric)
+        last = ys[:, -1]
+        out.append({"group": label, "mean": float(last.mean()), "std": float(last.std()),
+                    "min": float(last.min()), "max": float(last.max()), "n": len(dirs)})
+    return out
+
+
+def arena(env, ax=None):
+    """Draw a point-mass env's walls (from its MuJoCo model) seen from above; returns the axes."""
+    import matplotlib.pyplot as plt
+    import mujoco
+    from matplotlib.patches import Rectangle
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(4, 4))
+    m = env.unwrapped.model
+    for i in range(m.ngeom):
+        if int(m.geom_type[i]) == int(mujoco.mjtGeom.mjGEOM_BOX):
+            (x, y, _), (hx, hy, _) = m.geom_pos[i], m.geom_size[i]
+            ax.add_patch(Rectangle((x - hx, y - hy), 2 * hx, 2 * hy, color="0.25"))
+    lim = float(env.unwrapped.arena) + 0.2
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.set_aspect("equal")
+    return ax

@@ -54,6 +54,8 @@ def learning_curves(
         xs, ys = aligned(dirs, metric)
         mean = ys.mean(0)
         lo, hi = (mean - ys.std(0), mean + ys.std(0)) if spread == "std" else (ys.min(0), ys.max(0))
+        if metric.endswith("success_rate"):  # a rate's band stays inside [0, 1]
+            lo, hi = np.clip(lo, 0, 1), np.clip(hi, 0, 1)
         (line,) = ax.plot(xs, mean, label=f"{label} (n={len(dirs)})")
         ax.fill_between(xs, lo, hi, color=line.get_color(), alpha=0.2)
     ax.set_xlabel("env steps")

@@ -121,7 +121,8 @@ class SquashedGaussianActor(nn.Module):
     ``-sum_i log(half_range_i)``, which has no gradient but would shift the entropy; keeping
     normalised units means a target entropy of ``-|A|`` means the same for every box.
 
-    ``deterministic=True`` returns ``tanh(mean)`` (scaled), the greedy action.
+    ``deterministic=True`` returns ``tanh(mean)`` (scaled), the greedy action;
+    ``with_log_prob=False`` returns ``(action, None)`` and saves the log-prob's work.
     """
 
     def __init__(
@@ -148,7 +149,8 @@ class SquashedGaussianActor(nn.Module):
         goal: torch.Tensor,
         deterministic: bool = False,
         generator: torch.Generator | None = None,
-    ) -> tuple[torch.Tensor, torch.Tensor]:
+        with_log_prob: bool = True,
+    ) -> tuple[torch.Tensor, torch.Tensor | None]:
         mean, log_std = self.net(torch.cat([obs, goal], dim=-1)).chunk(2, dim=-1)
         log_std = log_std.clamp(self.log_std_min, self.log_std_max)
         std = log_std.exp()
@@ -157,10 +159,13 @@ class SquashedGaussianActor(nn.Module):
         else:
             eps = torch.randn(mean.shape, generator=generator, device=mean.device, dtype=mean.dtype)
             u = mean + std * eps
+        action = torch.tanh(u) * self.half_range + self.mid
+        if not with_log_prob:  # acting needs no log-prob: skip its ~10 ops
+            return action, None
         # log N(u; mean, std), written out: -((u - mean)/std)^2 / 2 - log std - log(2 pi)/2
         log_prob = (-0.5 * ((u - mean) / std) ** 2 - log_std - 0.5 * math.log(2 * math.pi)).sum(-1)
         log_prob = log_prob - (2 * (math.log(2) - u - nn.functional.softplus(-2 * u))).sum(-1)
-        return torch.tanh(u) * self.half_range + self.mid, log_prob
+        return action, log_prob
 
 
 def bounded_q_offset(q_bound: float, q_init: float) -> float:
@@ -211,8 +216,8 @@ class DiscreteCritic(nn.Module):
         super().__init__()
         self.net = mlp(obs_dim + goal_dim, tuple(hidden), n_actions)
 
-    def forward(self, obs: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
-        return self.net(torch.cat([obs, goal], dim=-1))
+    def forward(self, obs: torch.Tensor, goal: torch.Tensor | None = None) -> torch.Tensor:
+        return self.net(obs if goal is None else torch.cat([obs, goal], dim=-1))
 
 
 # --------------------------------------------------------------------------------------

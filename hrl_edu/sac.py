@@ -177,6 +177,7 @@ class SAC:
                 torch.from_numpy(goal).to(self.device),
                 deterministic=not explore,
                 generator=self.torch_rng,
+                with_log_prob=False,
             )
         action = np.clip(action.cpu().numpy(), self.low, self.high)
         return action[0] if single else action
@@ -341,8 +342,9 @@ class DiscreteSAC:
         self.policy.to(self.device)
         self.critics.to(self.device)
         self.critics_target = copy.deepcopy(self.critics).requires_grad_(False)
+        self.q1, self.q2 = self.critics
+        self.q1_target, self.q2_target = self.critics_target
         self.log_alpha = torch.tensor(math.log(cfg.alpha_init), device=self.device, requires_grad=True)
-        self.no_goal = torch.zeros((0,), device=self.device)  # DiscreteCritic's goal slot, unused
 
         self.policy_opt = adam(self.policy.parameters(), cfg.lr, self.device)
         self.critic_opt = adam(self.critics.parameters(), cfg.lr, self.device)
@@ -351,11 +353,6 @@ class DiscreteSAC:
     @property
     def alpha(self) -> float:
         return self.log_alpha.exp().item()
-
-    def _q(self, critics: nn.ModuleList, obs: torch.Tensor) -> torch.Tensor:
-        """``min_j Q_j(s, .)``, shape ``(B, n_actions)``."""
-        goal = self.no_goal.expand(obs.shape[0], 0)
-        return torch.min(*(q(obs, goal) for q in critics))
 
     def act(self, obs, explore: bool):
         """Sample from ``pi(.|s)`` when ``explore``, else ``argmax_a pi(a|s)``."""
@@ -394,14 +391,13 @@ class DiscreteSAC:
         # 1. Soft value of s' as an exact expectation over the N actions.
         with torch.no_grad():
             next_log_pi = self.policy(b["next_obs"]).log_softmax(-1)
-            v_next = (
-                next_log_pi.exp() * (self._q(self.critics_target, b["next_obs"]) - alpha * next_log_pi)
-            ).sum(-1)
+            q_next = torch.min(self.q1_target(b["next_obs"]), self.q2_target(b["next_obs"]))  # (B, N)
+            v_next = (next_log_pi.exp() * (q_next - alpha * next_log_pi)).sum(-1)
             y = td_target(b["reward"], b["terminated"], v_next, discount)
 
         # 2. Critics: only the Q of the action actually taken is regressed.
-        goal = self.no_goal.expand(obs.shape[0], 0)
-        q1, q2 = (q(obs, goal).gather(1, action[:, None]).squeeze(1) for q in self.critics)
+        q1 = self.q1(obs).gather(1, action[:, None]).squeeze(1)
+        q2 = self.q2(obs).gather(1, action[:, None]).squeeze(1)
         critic_loss = ((q1 - y) ** 2).mean() + ((q2 - y) ** 2).mean()
         self.critic_opt.zero_grad(set_to_none=True)
         critic_loss.backward()
@@ -409,7 +405,7 @@ class DiscreteSAC:
 
         # 3. Policy: the expectation is a sum, so no reparameterisation trick is needed.
         with torch.no_grad():
-            q_pi = self._q(self.critics, obs)
+            q_pi = torch.min(self.q1(obs), self.q2(obs))
         log_pi = self.policy(obs).log_softmax(-1)
         pi = log_pi.exp()
         policy_loss = (pi * (alpha * log_pi - q_pi)).sum(-1).mean()

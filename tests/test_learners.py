@@ -87,6 +87,7 @@ def test_squashed_gaussian_log_prob_matches_torch_distributions():
     assert torch.allclose(log_prob, dist.log_prob(a), atol=1e-3)
     greedy, _ = actor(obs, goal, deterministic=True)
     assert torch.allclose(greedy, torch.tanh(mean))
+    assert torch.equal(actor(obs, goal, deterministic=True, with_log_prob=False)[0], greedy)
 
 
 @pytest.mark.parametrize(
@@ -322,7 +323,7 @@ def discrete_batch(n_actions, n=64, seed=0, rewarded=None, discount=None, termin
 def test_discrete_sac_learns_a_two_armed_bandit(good_arm):
     learner = DiscreteSAC(OBS, 2, DiscreteSACConfig(hidden=SMALL), seed=0)
     batch = discrete_batch(2, rewarded=good_arm)
-    for _ in range(150):
+    for _ in range(100):
         info = learner.update(batch)
     assert learner.act(np.zeros(OBS), explore=False) == good_arm
     assert isinstance(learner.act(np.zeros(OBS), explore=True), int)

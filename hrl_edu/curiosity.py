@@ -1,0 +1,177 @@
+r"""Curiosity for hierarchies (CHAC: Röder et al., 2020): one forward model per level, surprise as reward.
+
+Each level :math:`i` learns a forward model :math:`f_i(s, a) \approx s'` of *its own* dynamics: at level 0
+:math:`a` is the primitive action and :math:`s'` the next state; at a higher level :math:`a` is the subgoal it set
+and :math:`s'` the state after the level below's attempt. Its prediction error is the surprise
+
+.. math::
+
+    e = \frac{1}{n}\sum_k \big(f_i(s, a)_k - s'_k\big)^2,
+
+normalised with a running min and max into :math:`[-1, 0]` and mixed with the extrinsic reward:
+
+.. math::
+
+    r_c = \frac{e - e_{\min}}{e_{\max} - e_{\min}} - 1, \qquad r = \eta\, r_e + (1 - \eta)\, r_c .
+
+Surprising transitions (high :math:`e`) get :math:`r_c` near 0 (the best value under a :math:`-1/0` reward), so the
+agent is drawn towards what it cannot predict yet.
+
+What CHAC's code does (ALGORITHMS.md section 3), and the switches here:
+
+* the bonus is computed **at learning time** on every sampled batch, for **every** transition kind, penalties
+  included (``apply_to="all"``; ``"no_penalty"`` leaves subgoal-testing penalties untouched);
+* ``min``/``max`` are updated only while the list of seen errors is shorter than the level's buffer, then frozen
+  (``freeze_after`` = that count; ``None`` keeps updating forever, the paper's plainer reading);
+* errors outside the frozen range are clipped, so :math:`r_c` always lies in :math:`[-1, 0]`;
+* the forward model takes one Adam step (MSE) on the same batch.
+
+Pseudocode, per level update (plugged into :meth:`hrl_edu.hac.HAC.update` as a reward hook)::
+
+    e  = prediction_error(f_i(s, a), s')          # no gradient
+    minmax.update(e)                              # while not frozen
+    r  = mix(r_e, normalise(e, minmax), eta)      # the learner trains on this r
+    one MSE step of f_i on (s, a) -> s'
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from torch import nn
+
+from hrl_edu.nets import mlp
+
+APPLY_TO = ("all", "no_penalty")
+
+
+def prediction_error(pred, target) -> np.ndarray:
+    """Mean squared error per sample over the state dimensions: (B, n), (B, n) -> (B,)."""
+    pred, target = np.asarray(pred), np.asarray(target)
+    if pred.shape != target.shape:
+        raise ValueError(f"prediction {pred.shape} and target {target.shape} shapes differ")
+    return ((pred - target) ** 2).mean(axis=-1)
+
+
+def normalise(err, lo: float, hi: float) -> np.ndarray:
+    """:math:`r_c = (e - lo)/(hi - lo) - 1`, clipped to [-1, 0]; 0 span gives -1 (no surprise signal yet)."""
+    err = np.asarray(err, dtype=np.float64)
+    if not hi > lo:
+        return np.full_like(err, -1.0)
+    return np.clip((err - lo) / (hi - lo), 0.0, 1.0) - 1.0
+
+
+def mix(r_extrinsic, r_curiosity, eta: float) -> np.ndarray:
+    """:math:`\\eta r_e + (1-\\eta) r_c`; ``eta = 1`` gives the extrinsic reward back exactly."""
+    if not 0.0 <= eta <= 1.0:
+        raise ValueError(f"eta must be in [0, 1]; got {eta}")
+    r_e = np.asarray(r_extrinsic, dtype=np.float32)
+    if eta == 1.0:
+        return r_e.copy()
+    return (eta * r_e + (1.0 - eta) * np.asarray(r_curiosity, dtype=np.float32)).astype(np.float32)
+
+
+class RunningMinMax:
+    """Min and max of every error seen, frozen after ``freeze_after`` errors (CHAC) or never (None)."""
+
+    def __init__(self, freeze_after: int | None = None):
+        self.lo, self.hi, self.count, self.freeze_after = np.inf, -np.inf, 0, freeze_after
+
+    @property
+    def frozen(self) -> bool:
+        return self.freeze_after is not None and self.count >= self.freeze_after
+
+    def update(self, err) -> None:
+        if self.frozen:
+            return
+        err = np.asarray(err)
+        if err.size:
+            self.lo, self.hi = min(self.lo, float(err.min())), max(self.hi, float(err.max()))
+            self.count += err.size
+
+    def state_dict(self) -> dict:
+        return {"lo": self.lo, "hi": self.hi, "count": self.count}
+
+    def load_state_dict(self, s: dict) -> None:
+        self.lo, self.hi, self.count = s["lo"], s["hi"], s["count"]
+
+
+@dataclass
+class CuriosityConfig:
+    """Hyperparameters of CHAC's curiosity (one forward model per level)."""
+
+    eta: float = 0.5
+    """Weight of the extrinsic reward: r = eta r_e + (1 - eta) r_c (CHAC default 0.5)."""
+    hidden: tuple[int, ...] = (256, 256, 256)
+    """Forward model hidden layers (the RCHAC report uses 256x3; CHAC's click default is 128x3)."""
+    lr: float = 1e-3
+    """Adam learning rate of the forward models (CHAC ``fw_lr``)."""
+    apply_to: str = "all"
+    """Which transitions get the bonus: ``all`` (CHAC's code, penalties included) or ``no_penalty``."""
+    freeze_minmax: bool = True
+    """Freeze min/max once as many errors were seen as the level's buffer holds (CHAC's code)."""
+
+    def __post_init__(self):
+        self.hidden = tuple(self.hidden)
+        if not 0.0 <= self.eta <= 1.0:
+            raise ValueError(f"eta must be in [0, 1]; got {self.eta}")
+        if self.apply_to not in APPLY_TO:
+            raise ValueError(f"apply_to {self.apply_to!r} unknown; allowed: {', '.join(APPLY_TO)}")
+
+
+class ForwardModel(nn.Module):
+    """:math:`f(s, a) \\to \\hat s'`, an MLP on the concatenation [s, a]."""
+
+    def __init__(self, obs_dim: int, act_dim: int, hidden=(256, 256, 256)):
+        super().__init__()
+        self.net = mlp(obs_dim + act_dim, tuple(hidden), obs_dim)
+
+    def forward(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        return self.net(torch.cat([obs, action], dim=-1))
+
+
+class Curiosity:
+    """One level's forward model, its running min/max and the reward it adds to sampled batches."""
+
+    def __init__(self, obs_dim: int, act_dim: int, config: CuriosityConfig | None = None, capacity: int | None = None,
+                 seed: int = 0):
+        self.config = cfg = config or CuriosityConfig()
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(seed)
+            self.model = ForwardModel(obs_dim, act_dim, cfg.hidden)
+        self.opt = torch.optim.Adam(self.model.parameters(), lr=cfg.lr)
+        self.minmax = RunningMinMax(capacity if cfg.freeze_minmax else None)
+
+    def error(self, obs, action, next_obs) -> np.ndarray:
+        with torch.no_grad():
+            pred = self.model(torch.as_tensor(obs), torch.as_tensor(action)).numpy()
+        return prediction_error(pred, np.asarray(next_obs))
+
+    def reward(self, batch: dict, penalty_mask: np.ndarray | None = None) -> tuple[np.ndarray, dict]:
+        """The mixed reward for ``batch`` (obs, action, next_obs, reward) and diagnostics; updates min/max."""
+        err = self.error(batch["obs"], batch["action"], batch["next_obs"])
+        self.minmax.update(err)
+        r_c = normalise(err, self.minmax.lo, self.minmax.hi)
+        mixed = mix(batch["reward"], r_c, self.config.eta)
+        if self.config.apply_to == "no_penalty" and penalty_mask is not None:
+            mixed[penalty_mask] = np.asarray(batch["reward"])[penalty_mask]
+        return mixed, {"curiosity_mean": float(r_c.mean()), "fw_error": float(err.mean())}
+
+    def train_step(self, batch: dict) -> float:
+        """One MSE step of the forward model on (s, a) -> s'."""
+        obs, act, nxt = (torch.as_tensor(np.asarray(batch[k], np.float32)) for k in ("obs", "action", "next_obs"))
+        loss = ((self.model(obs, act) - nxt) ** 2).mean()
+        self.opt.zero_grad(set_to_none=True)
+        loss.backward()
+        self.opt.step()
+        return float(loss.item())
+
+    def state_dict(self) -> dict:
+        return {"model": self.model.state_dict(), "opt": self.opt.state_dict(), "minmax": self.minmax.state_dict()}
+
+    def load_state_dict(self, s: dict) -> None:
+        self.model.load_state_dict(s["model"])
+        self.opt.load_state_dict(s["opt"])
+        self.minmax.load_state_dict(s["minmax"])

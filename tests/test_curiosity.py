@@ -1,0 +1,82 @@
+"""CHAC curiosity: bounded, exact when eta = 1, and its forward model learns."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from hrl_edu.curiosity import Curiosity, CuriosityConfig, RunningMinMax, mix, normalise, prediction_error
+
+
+def _batch(rng, n=128, obs=4, act=2):
+    s = rng.normal(size=(n, obs)).astype(np.float32)
+    a = rng.uniform(-1, 1, (n, act)).astype(np.float32)
+    s2 = s + 0.1 * np.concatenate([a, a], -1)  # a simple linear dynamics to learn
+    return {"obs": s, "action": a, "next_obs": s2.astype(np.float32), "reward": -rng.integers(0, 2, n).astype(np.float32)}
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.floats(0.0, 1.0))
+def test_curiosity_reward_within_minus_one_and_zero(seed, eta):
+    rng = np.random.default_rng(seed)
+    cur = Curiosity(4, 2, CuriosityConfig(eta=0.0, hidden=(16,)), capacity=200, seed=seed % 100)
+    for _ in range(4):  # later batches fall outside the frozen min/max: still bounded
+        b = _batch(rng)
+        b["next_obs"] *= rng.uniform(0.1, 10)
+        r_c, _ = cur.reward(b)
+        assert (r_c >= -1).all() and (r_c <= 0).all()
+    assert cur.minmax.frozen
+
+
+def test_eta_one_gives_the_extrinsic_reward_exactly():
+    r = np.array([-1.0, 0.0, -1.0, -27.0], np.float32)
+    np.testing.assert_array_equal(mix(r, np.array([-0.3, -0.9, 0.0, -1.0]), 1.0), r)
+    cur = Curiosity(4, 2, CuriosityConfig(eta=1.0, hidden=(16,)))
+    b = _batch(np.random.default_rng(0))
+    mixed, _ = cur.reward(b)
+    np.testing.assert_array_equal(mixed, b["reward"])
+
+
+def test_normalisation_step_by_step():
+    err = np.array([1.0, 2.0, 3.0])
+    np.testing.assert_allclose(normalise(err, 1.0, 3.0), [-1.0, -0.5, 0.0])
+    np.testing.assert_allclose(normalise(np.array([5.0, 0.0]), 1.0, 3.0), [0.0, -1.0])  # clipped outside the range
+    assert (normalise(err, 2.0, 2.0) == -1).all()
+    assert prediction_error(np.zeros((2, 3)), np.ones((2, 3))).tolist() == [1.0, 1.0]
+
+
+def test_minmax_freezes_after_capacity():
+    mm = RunningMinMax(freeze_after=4)
+    mm.update(np.array([1.0, 2.0]))
+    mm.update(np.array([0.5, 3.0]))
+    mm.update(np.array([-10.0, 10.0]))  # ignored: frozen
+    assert (mm.lo, mm.hi, mm.frozen) == (0.5, 3.0, True)
+    free = RunningMinMax(None)
+    free.update(np.arange(10.0))
+    free.update(np.array([100.0]))
+    assert free.hi == 100 and not free.frozen
+
+
+def test_forward_model_loss_falls_on_a_fixed_batch():
+    cur = Curiosity(4, 2, CuriosityConfig(hidden=(64, 64)), seed=0)
+    b = _batch(np.random.default_rng(1))
+    losses = [cur.train_step(b) for _ in range(200)]
+    assert losses[-1] < 0.1 * losses[0]
+    err_after = cur.error(b["obs"], b["action"], b["next_obs"]).mean()
+    assert err_after < 0.1 * losses[0]
+
+
+def test_no_penalty_switch_keeps_penalties_untouched():
+    cur = Curiosity(4, 2, CuriosityConfig(eta=0.5, hidden=(16,), apply_to="no_penalty"))
+    b = _batch(np.random.default_rng(2))
+    b["reward"][:10] = -27.0
+    mask = b["reward"] == -27.0
+    mixed, _ = cur.reward(b, penalty_mask=mask)
+    assert (mixed[mask] == -27.0).all() and not np.array_equal(mixed[~mask], b["reward"][~mask])
+
+
+def test_bad_config():
+    with pytest.raises(ValueError, match="eta must be in"):
+        CuriosityConfig(eta=1.5)
+    with pytest.raises(ValueError, match="apply_to"):
+        CuriosityConfig(apply_to="some")

@@ -1,0 +1,266 @@
+r"""Stable subgoal representations (HESS: Li et al., 2021/2022), the pieces as pure functions.
+
+Instead of a hand-designed subgoal space, learn :math:`\phi: s \mapsto z \in \mathbb{R}^d` (d = 2) in which the
+top level proposes subgoals and the level below is rewarded for reaching them. Three ideas keep it useful:
+
+**1. Slowness (triplet) loss.** States one step apart map close; states :math:`c` steps apart at least a margin apart
+(the margin on the dimension-averaged squared distance, as in HESS's code):
+
+.. math::
+
+    L_\text{slow} = \underbrace{\overline{(\phi(s_t) - \phi(s_{t+1}))^2}}_{\text{near: pull}}
+                   + \max\!\big(0,\; m - \overline{(\phi(s_t) - \phi(s_{t+c}))^2}\big).
+
+**2. Stability regulariser.** The representation must not drift where it already fits: for the :math:`k\%`
+best-fitted states (lowest triplet loss) penalise moving away from the previous :math:`\phi_\text{old}`:
+
+.. math::
+
+    L = L_\text{slow} + \lambda \cdot \operatorname{mean}_{s \in S_k} \lVert \phi(s) - \phi_\text{old}(s) \rVert^2 .
+
+``stable_selection="paper"`` takes the k% *lowest*-loss states (the paper's "best fitted"); ``"code"`` takes
+``argsort(p)[int(kN):]`` as HESS's released code does, i.e. everything *except* the k% best fitted. ALGORITHMS.md
+flags this discrepancy; both are here and a tutorial can compare them.
+
+**3. Prioritised sampling.** Each stored state keeps its last triplet loss :math:`p` (initially 1); triplets are
+drawn from the highest-:math:`p` half (``hi_ratio``), so training focuses where :math:`\phi` fits worst.
+
+**Active subgoal choice.** Count-based *novelty* of latent cells (a grid of cell size 3 over z) and a *potential*
+per cell (how close past subgoals from there got, accumulated): among candidate states within ``radius`` of the
+current latent state, pick the one minimising ``novelty + potential_weight * potential`` and push it a further
+``delta`` along the direction from the current state. It is used with probability
+
+.. math::
+
+    p_\text{active} = \frac{e^{1-x}}{e^{1-x} + e^{x}}, \qquad x = 10 \cdot \text{train success rate}.
+
+The update interval ``I`` (episodes between representation updates) is a field: 100 by default, 50-150 sensible.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections import defaultdict
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from torch import nn
+
+from hrl_edu.nets import mlp
+
+SELECTIONS = ("paper", "code")
+
+
+# ------------------------------------------------------------------------------------- the losses
+
+
+def slowness_loss(z_t: torch.Tensor, z_next: torch.Tensor, z_far: torch.Tensor, margin: float = 1.0) -> torch.Tensor:
+    """Per-sample triplet loss (B,): near pairs pulled together, c-apart pairs pushed to at least ``margin``."""
+    near = ((z_t - z_next) ** 2).mean(-1)
+    far = torch.clamp(margin - ((z_t - z_far) ** 2).mean(-1), min=0.0)
+    return near + far
+
+
+def stability_loss(z: torch.Tensor, z_old: torch.Tensor, weight: float) -> torch.Tensor:
+    """:math:`\\lambda \\cdot \\operatorname{mean} \\lVert z - z_\\text{old} \\rVert^2` over the rows given (the selected states)."""
+    if z.shape[0] == 0:
+        return z.sum() * 0.0
+    return weight * ((z - z_old) ** 2).sum(-1).mean()
+
+
+def select_stable(losses, k: float = 0.3, mode: str = "paper") -> np.ndarray:
+    """Indices of the states the stability term anchors (see the module docstring for the two modes)."""
+    if mode not in SELECTIONS:
+        raise ValueError(f"stable_selection {mode!r} unknown; allowed: {', '.join(SELECTIONS)}")
+    if not 0.0 <= k <= 1.0:
+        raise ValueError(f"k must be a fraction in [0, 1]; got {k}")
+    order = np.argsort(np.asarray(losses), kind="stable")
+    cut = int(k * len(order))
+    return order[:cut] if mode == "paper" else order[cut:]
+
+
+def prioritised_indices(priorities, n: int, rng: np.random.Generator, hi_ratio: float = 0.5) -> np.ndarray:
+    """``n`` indices drawn uniformly from the ``hi_ratio`` share of entries with the highest priority."""
+    p = np.asarray(priorities)
+    if p.size == 0:
+        raise ValueError("no states to sample from")
+    top = max(1, int(np.ceil(hi_ratio * p.size)))
+    pool = np.argsort(-p, kind="stable")[:top]
+    return pool[rng.integers(0, pool.size, n)]
+
+
+def active_probability(success_rate: float) -> float:
+    """:math:`e^{1-x} / (e^{1-x} + e^{x})` with :math:`x = 10 \\cdot` success rate (HESS's ``count_prob``)."""
+    x = 10.0 * float(success_rate)
+    return float(1.0 / (1.0 + np.exp(2 * x - 1)))
+
+
+# ------------------------------------------------------------------------------ novelty, potential
+
+
+class LatentCounts:
+    """Visit counts of latent grid cells (cell size ``cell``): the novelty measure (fewer visits = more novel)."""
+
+    def __init__(self, cell: float = 3.0):
+        if not cell > 0:
+            raise ValueError(f"cell size must be > 0; got {cell}")
+        self.cell = cell
+        self.counts: dict[tuple, int] = defaultdict(int)
+
+    def keys(self, z) -> list[tuple]:
+        return [tuple(k) for k in np.floor(np.atleast_2d(z) / self.cell).astype(np.int64)]
+
+    def add(self, z) -> None:
+        for k in self.keys(z):
+            self.counts[k] += 1
+
+    def count(self, z) -> np.ndarray:
+        return np.array([self.counts.get(k, 0) for k in self.keys(z)], dtype=np.float64)
+
+
+def future_counts(counts_along: np.ndarray, gamma: float = 0.99) -> np.ndarray:
+    """:math:`N_t = n(z_t) + \\gamma N_{t+1}` backwards along a trajectory (HESS's future count)."""
+    out = np.zeros(len(counts_along))
+    acc = 0.0
+    for t in range(len(counts_along) - 1, -1, -1):
+        acc = counts_along[t] + gamma * acc
+        out[t] = acc
+    return out
+
+
+class LatentPotential:
+    """Per latent cell, the accumulated final distance to the subgoals set from there (lower = reachable)."""
+
+    def __init__(self, cell: float = 3.0):
+        self.grid = LatentCounts(cell)
+        self.total: dict[tuple, float] = defaultdict(float)
+
+    def add(self, z_start, final_distance: float) -> None:
+        for k in self.grid.keys(z_start):
+            self.total[k] += float(final_distance)  # a running sum, as HESS's code keeps it
+
+    def value(self, z) -> np.ndarray:
+        return np.array([self.total.get(k, 0.0) for k in self.grid.keys(z)])
+
+
+def choose_subgoal(z_now, candidates, novelty, potential, radius: float = 20.0, potential_weight: float = 10.0,
+                   delta: float = 5.0) -> np.ndarray | None:
+    """HESS's active choice: the candidate within ``radius`` with the lowest ``novelty + w * potential``,
+    pushed ``delta`` further along (candidate - z_now). None when no candidate is near enough."""
+    z_now, cand = np.asarray(z_now, dtype=np.float64), np.asarray(candidates, dtype=np.float64)
+    near = np.linalg.norm(cand - z_now, axis=-1) < radius
+    if not near.any():
+        return None
+    score = np.asarray(novelty, dtype=np.float64) + potential_weight * np.asarray(potential, dtype=np.float64)
+    score = np.where(near, score, np.inf)
+    best = cand[int(np.argmin(score))]
+    direction = best - z_now
+    norm = np.linalg.norm(direction)
+    return best if norm < 1e-9 else best + delta * direction / norm
+
+
+# --------------------------------------------------------------------------- the representation
+
+
+@dataclass
+class RegularisationConfig:
+    """Hyperparameters of the learned subgoal representation (HESS)."""
+
+    latent_dim: int = 2
+    """Dimension of z = phi(s) (HESS: 2)."""
+    hidden: tuple[int, ...] = (100,)
+    """Hidden layers of phi: one of 100 as in the RCHAC report (HESS's code uses 100, 100)."""
+    lr: float = 1e-4
+    """Adam learning rate of phi (HESS: 1e-4)."""
+    c: int = 20
+    """Steps between the anchor and the far state of a triplet (HESS: the high-level interval)."""
+    margin: float = 1.0
+    """Margin of the far pair on the dimension-averaged squared distance."""
+    interval: int = 100
+    """Episodes between representation updates (I; 50-150 sensible)."""
+    steps_per_update: int = 500
+    """Gradient steps per representation update (HESS: 50,000 of batch 100; scaled down for a CPU)."""
+    batch_size: int = 100
+    """Triplets per gradient step."""
+    stable_k: float = 0.3
+    """Fraction k of states the stability term covers."""
+    stable_selection: str = "paper"
+    """``paper``: the k% best-fitted states; ``code``: HESS's released slice argsort(p)[int(kN):]."""
+    stable_coeff: float = 0.1
+    """Weight lambda of the stability term (HESS: 0.001 rising to 0.1)."""
+    hi_ratio: float = 0.5
+    """Triplets are drawn from this share of highest-loss states (prioritised sampling)."""
+    cell: float = 3.0
+    """Latent grid cell size for novelty counts and potentials."""
+
+    def __post_init__(self):
+        self.hidden = tuple(self.hidden)
+        if self.stable_selection not in SELECTIONS:
+            raise ValueError(f"stable_selection {self.stable_selection!r} unknown; allowed: {', '.join(SELECTIONS)}")
+        for name in ("latent_dim", "c", "interval", "steps_per_update", "batch_size"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} must be >= 1; got {getattr(self, name)}")
+
+
+class Representation:
+    """phi(s), its frozen copy phi_old, per-state priorities, and the scheduled update."""
+
+    def __init__(self, obs_dim: int, config: RegularisationConfig | None = None, seed: int = 0):
+        self.config = cfg = config or RegularisationConfig()
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(seed)
+            self.phi: nn.Module = mlp(obs_dim, cfg.hidden, cfg.latent_dim)
+        self.phi_old: nn.Module | None = None
+        self.opt = torch.optim.Adam(self.phi.parameters(), lr=cfg.lr)
+        self.rng = np.random.default_rng(seed)
+        self.updates = 0
+
+    def __call__(self, states) -> np.ndarray:
+        with torch.no_grad():
+            return self.phi(torch.as_tensor(np.asarray(states, np.float32))).numpy()
+
+    def due(self, episode: int) -> bool:
+        """True every ``interval`` episodes (episode counted from 1)."""
+        return episode > 0 and episode % self.config.interval == 0
+
+    def triplet_indices(self, ep_ids: np.ndarray, n: int, priorities: np.ndarray):
+        """Anchors with a successor and a state c steps later in the same trajectory, chosen by priority."""
+        c = self.config.c
+        ok = np.flatnonzero(np.r_[ep_ids[c:] == ep_ids[:-c], np.zeros(c, bool)])
+        if ok.size == 0:
+            raise ValueError(f"no trajectory is longer than c={c} steps: cannot form triplets")
+        pick = ok[prioritised_indices(priorities[ok], n, self.rng, self.config.hi_ratio)]
+        return pick, pick + 1, pick + c
+
+    def update(self, states: np.ndarray, ep_ids: np.ndarray, priorities: np.ndarray | None = None) -> dict:
+        """One scheduled round: freeze phi_old, then ``steps_per_update`` triplet steps with the stability term.
+
+        ``states`` (N, obs_dim) are consecutive states of stored trajectories and ``ep_ids`` (N,) which trajectory
+        each belongs to. Returns the losses and the updated per-state priorities.
+        """
+        cfg = self.config
+        states = np.asarray(states, np.float32)
+        ep_ids = np.asarray(ep_ids)
+        p = np.ones(len(states)) if priorities is None else np.asarray(priorities, dtype=np.float64).copy()
+        regularise = self.phi_old is not None
+        self.phi_old = copy.deepcopy(self.phi).requires_grad_(False)
+        stable = select_stable(p, cfg.stable_k, cfg.stable_selection) if regularise else np.array([], int)
+        S = torch.as_tensor(states)
+        slow_hist, stab_hist = [], []
+        for _ in range(cfg.steps_per_update):
+            a, b, f = self.triplet_indices(ep_ids, cfg.batch_size, p)
+            per = slowness_loss(self.phi(S[a]), self.phi(S[b]), self.phi(S[f]), cfg.margin)
+            loss = per.mean()
+            if regularise and stable.size:
+                rows = stable[self.rng.integers(0, stable.size, min(cfg.batch_size, stable.size))]
+                st = stability_loss(self.phi(S[rows]), self.phi_old(S[rows]), cfg.stable_coeff)
+                loss = loss + st
+                stab_hist.append(float(st))
+            self.opt.zero_grad(set_to_none=True)
+            loss.backward()
+            self.opt.step()
+            p[a] = per.detach().numpy()  # prioritisation: remember how badly each anchor fits
+            slow_hist.append(float(per.mean()))
+        self.updates += 1
+        return {"slowness_loss": slow_hist, "stability_loss": stab_hist, "priorities": p}

@@ -1,0 +1,97 @@
+"""HESS pieces: slowness loss, stability term, selection, prioritisation, novelty, interval."""
+
+import numpy as np
+import pytest
+import torch
+
+from hrl_edu.regularisation import (
+    LatentCounts,
+    LatentPotential,
+    RegularisationConfig,
+    Representation,
+    active_probability,
+    choose_subgoal,
+    future_counts,
+    prioritised_indices,
+    select_stable,
+    slowness_loss,
+    stability_loss,
+)
+
+
+def test_slowness_loss_zero_when_separated_by_exactly_the_margin():
+    z_t = torch.zeros(5, 2)
+    z_next = torch.zeros(5, 2)            # near pairs identical: no pull
+    z_far = torch.ones(5, 2)              # mean squared distance exactly 1 = margin: no push
+    assert torch.allclose(slowness_loss(z_t, z_next, z_far, margin=1.0), torch.zeros(5))
+    assert (slowness_loss(z_t, z_next, 0.5 * z_far, margin=1.0) > 0).all()   # too close: pushed apart
+    assert (slowness_loss(z_t, z_next + 0.1, z_far, margin=1.0) > 0).all()   # successor drifted: pulled in
+
+
+def test_stability_zero_for_phi_equal_old_and_counts_only_selected():
+    z = torch.randn(10, 2)
+    assert stability_loss(z, z.clone(), 0.1) == 0
+    losses = np.arange(10.0)
+    chosen = select_stable(losses, k=0.3, mode="paper")
+    assert sorted(chosen.tolist()) == [0, 1, 2]                  # the 30% best fitted
+    code = select_stable(losses, k=0.3, mode="code")
+    assert sorted(code.tolist()) == list(range(3, 10))          # HESS's released slice: all but those
+    z_old = z.clone()
+    z_old[5] += 10.0                                            # a change outside the selected rows ...
+    assert stability_loss(z[chosen], z_old[chosen], 0.1) == 0   # ... is not counted
+
+
+def test_prioritised_sampling_draws_from_the_high_loss_half():
+    p = np.arange(100.0)
+    idx = prioritised_indices(p, 2000, np.random.default_rng(0), hi_ratio=0.5)
+    assert idx.min() >= 50 and len(np.unique(idx)) == 50
+
+
+def test_novelty_counts_grow_with_visits_and_future_counts():
+    c = LatentCounts(cell=1.0)
+    z = np.array([[0.2, 0.3], [0.7, 0.1], [5.0, 5.0]])
+    c.add(z[:2])
+    c.add(z[:1])
+    assert c.count(z).tolist() == [3.0, 3.0, 0.0]
+    np.testing.assert_allclose(future_counts(np.array([1.0, 1.0, 1.0]), gamma=0.5), [1.75, 1.5, 1.0])
+    pot = LatentPotential(cell=1.0)
+    pot.add([0.1, 0.1], 2.0)
+    pot.add([0.2, 0.2], 1.0)
+    assert pot.value([[0.5, 0.5]]).tolist() == [3.0]
+
+
+def test_choose_subgoal_and_active_probability():
+    z_now = np.zeros(2)
+    cand = np.array([[1.0, 0.0], [0.0, 2.0], [100.0, 0.0]])
+    g = choose_subgoal(z_now, cand, novelty=[5, 1, 0], potential=[0, 0, 0], radius=20, delta=1.0)
+    np.testing.assert_allclose(g, [0.0, 3.0])     # least visited within the radius, pushed 1 further
+    assert choose_subgoal(z_now, cand[2:], [0], [0], radius=20) is None
+    assert active_probability(0.0) > 0.7 and active_probability(1.0) < 1e-4
+
+
+def test_update_interval_and_the_representation_learns():
+    cfg = RegularisationConfig(c=5, interval=50, steps_per_update=150, batch_size=64, lr=3e-3, hidden=(32,))
+    rep = Representation(obs_dim=2, config=cfg, seed=0)
+    assert [e for e in range(1, 201) if rep.due(e)] == [50, 100, 150, 200]
+    # random-walk trajectories: nearby-in-time states should map close, 5-apart ones further
+    rng = np.random.default_rng(0)
+    trajs = [np.cumsum(rng.normal(0, 0.3, (60, 2)), 0) for _ in range(10)]
+    states = np.concatenate(trajs)
+    ep_ids = np.repeat(np.arange(10), 60)
+    first = rep.update(states, ep_ids)
+    assert np.mean(first["slowness_loss"][-20:]) < np.mean(first["slowness_loss"][:20])
+    z_before = rep(states)
+    second = rep.update(states, ep_ids, first["priorities"])
+    assert second["stability_loss"], "the second round must regularise towards phi_old"
+    drift = np.abs(rep(states) - z_before).mean()
+    assert np.isfinite(drift)
+
+
+def test_bad_config():
+    with pytest.raises(ValueError, match="stable_selection"):
+        RegularisationConfig(stable_selection="best")
+    with pytest.raises(ValueError, match="k must be a fraction"):
+        select_stable(np.ones(3), k=2.0)
+    rep = Representation(2, RegularisationConfig(c=50))
+    with pytest.raises(ValueError, match="longer than c=50"):
+        rep.update(np.zeros((10, 2)), np.zeros(10))

@@ -35,6 +35,7 @@ ENV_IDS = [
     "hrl_edu/CausalDependency3-v0",
     "hrl_edu/ArmReach7DoF-v0",
     "hrl_edu/ArmPush7DoF-v0",
+    "hrl_edu/GoalPendulum-v0",
 ]
 #: the yardstick
 REFERENCE = "Ant-v5"

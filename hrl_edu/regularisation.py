@@ -256,11 +256,11 @@ class Representation:
                 rows = stable[self.rng.integers(0, stable.size, min(cfg.batch_size, stable.size))]
                 st = stability_loss(self.phi(S[rows]), self.phi_old(S[rows]), cfg.stable_coeff)
                 loss = loss + st
-                stab_hist.append(float(st))
+                stab_hist.append(float(st.detach()))
             self.opt.zero_grad(set_to_none=True)
             loss.backward()
             self.opt.step()
             p[a] = per.detach().numpy()  # prioritisation: remember how badly each anchor fits
-            slow_hist.append(float(per.mean()))
+            slow_hist.append(float(per.detach().mean()))
         self.updates += 1
         return {"slowness_loss": slow_hist, "stability_loss": stab_hist, "priorities": p}

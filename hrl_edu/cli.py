@@ -4,6 +4,8 @@
     hrl-edu envs                        list the environments
     hrl-edu train ALGO ENV --steps N --seed S --out DIR [--set key=value ...] [--resume]
     hrl-edu eval DIR --episodes N [--video FILE]
+    hrl-edu sweep SPEC --out DIR [--backend local|ray] [--workers N] [--address ADDR]
+    hrl-edu report DIR [--out DIR] [--metric M ...] [--threshold 0.9]
 """
 
 from __future__ import annotations
@@ -125,6 +127,21 @@ def main(argv: list[str] | None = None) -> int:
     ev.add_argument("--episodes", type=int, default=20)
     ev.add_argument("--seed", type=int, default=12345)
     ev.add_argument("--video", default=None, help="write an mp4 of the first episodes here")
+    sw = sub.add_parser("sweep", help="run configs x seeds from a YAML/JSON spec (resumable)")
+    sw.add_argument("spec", help="the spec file (see hrl_edu/sweep.py for its format)")
+    sw.add_argument("--out", required=True, help="sweep directory: one run directory per run, and manifest.json")
+    sw.add_argument("--backend", choices=("local", "ray"), default="local")
+    sw.add_argument("--workers", type=int, default=None, help="runs at once (default: the cores, or the Ray CPUs)")
+    sw.add_argument("--address", default=None, help="a running Ray cluster (HOST:PORT, ray://HOST:10001, auto)")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    rp = sub.add_parser("report", help="statistics over seeds, curves and steps-to-threshold for a dir of runs")
+    rp.add_argument("run_dir", help="a sweep directory, or any directory of run directories")
+    rp.add_argument("--out", default=None, help="where to write report.csv and the plots (default: run_dir)")
+    rp.add_argument("--metric", action="append", default=None, help="metric columns (default: eval_success_rate, eval_return)")
+    rp.add_argument("--threshold", type=float, default=0.9, help="success rate for steps-to-threshold")
+    rp.add_argument("--n-boot", type=int, default=10_000, help="bootstrap resamples")
+    rp.add_argument("--seed", type=int, default=0, help="bootstrap seed")
+    rp.add_argument("--no-plots", action="store_true")
     args = parser.parse_args(argv)
 
     if args.command == "doctor":
@@ -153,6 +170,27 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "eval":
             result = train.evaluate_run(args.run_dir, episodes=args.episodes, seed=args.seed, video=args.video)
             print(" ".join(f"{k}={v:.3f}" if isinstance(v, float) else f"{k}={v}" for k, v in result.items()))
+            return 0
+        if args.command == "sweep":
+            from hrl_edu import sweep
+
+            if args.workers is not None and args.workers < 1:
+                raise ValueError(f"--workers must be >= 1; got {args.workers}")
+            try:
+                manifest = sweep.run_sweep(args.spec, args.out, backend=args.backend, workers=args.workers,
+                                           address=args.address, progress=not args.quiet)
+            except KeyboardInterrupt:
+                print("hrl-edu sweep: interrupted; run the same command again to continue", file=sys.stderr)
+                return 130
+            return 1 if sweep.summary(manifest).get("failed") else 0
+        if args.command == "report":
+            from hrl_edu import report
+
+            result = report.report(args.run_dir, out=args.out, metrics=args.metric or report.DEFAULT_METRICS,
+                                   threshold=args.threshold, n_boot=args.n_boot, seed=args.seed,
+                                   plots=not args.no_plots)
+            print(report.format_summary(result, args.threshold))
+            print("wrote " + ", ".join(str(p) for p in result["files"]))
             return 0
     except (ValueError, FileNotFoundError, KeyError) as exc:
         print(f"hrl-edu {args.command}: error: {exc}", file=sys.stderr)

@@ -1,0 +1,377 @@
+"""Summaries of many runs: statistics over seeds per config and budget, curves, steps to a threshold.
+
+    hrl-edu report DIR [--out DIR] [--metric eval_success_rate ...] [--threshold 0.9] [--n-boot 10000]
+
+``DIR`` is a sweep directory (``hrl-edu sweep``) or any directory holding run directories (searched
+recursively; a run directory is one with a ``metrics.csv``). Runs are grouped by their config: everything in
+``config.json`` but the seed (and the bookkeeping: commit, version, command). A sweep's ``manifest.json``, when
+there, leaves out the runs it does not list as ``done``. Written to ``--out`` (default ``DIR``)::
+
+    report.csv              per group, metric and budget (env steps): n seeds, mean, std (ddof=1),
+                            and a seeded 95% bootstrap interval of the mean (ci_low, ci_high)
+    steps_to_threshold.csv  per run: the first env_steps with eval_success_rate >= threshold (NaN: never)
+    curves_<metric>.png     learning curves, mean over seeds with a +-std band (and .svg)
+
+Runs of a group are aligned on their evaluation env steps. When those differ between seeds (episodes that
+end early, so evaluations fall at different episode ends) each row is put at its *budget*, the evaluation point
+it was made for: ``eval_every * floor(env_steps / eval_every)``, and ``total_steps`` for the last row.
+
+The statistics are plain functions, for notebooks and tests::
+
+    bootstrap_ci([0.8, 0.9, 1.0], n_boot=10_000, seed=0)   # (low, high) of the mean
+    steps_to_threshold([500, 1000, 1500], [0.2, 0.95, 1.0], 0.9)   # 1000
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import re
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+DEFAULT_METRICS = ("eval_success_rate", "eval_return")
+#: config.json keys that are bookkeeping, not config
+_META = ("hrl_edu_version", "commit", "command")
+
+# -------------------------------------------------------------------------------------------------
+# Statistics (pure)
+# -------------------------------------------------------------------------------------------------
+
+
+def bootstrap_ci(values: Sequence[float], n_boot: int = 10_000, seed: int = 0, level: float = 0.95) -> tuple[float, float]:
+    """Percentile bootstrap interval of the mean: resample ``values`` with replacement ``n_boot`` times.
+
+    Seeded, so the same values give the same interval. NaNs are dropped; fewer than two values give
+    ``(nan, nan)`` (one seed says nothing about the spread).
+    """
+    if not 0 < level < 1:
+        raise ValueError(f"level must be in (0, 1); got {level}")
+    if n_boot < 1:
+        raise ValueError(f"n_boot must be >= 1; got {n_boot}")
+    x = np.asarray(values, dtype=float).ravel()
+    x = x[~np.isnan(x)]
+    if len(x) < 2:
+        return float("nan"), float("nan")
+    rng = np.random.default_rng(seed)
+    means = x[rng.integers(0, len(x), size=(n_boot, len(x)))].mean(axis=1)
+    alpha = (1 - level) / 2
+    lo, hi = np.quantile(means, [alpha, 1 - alpha])
+    return float(lo), float(hi)
+
+
+def steps_to_threshold(xs: Sequence[float], ys: Sequence[float], thr: float = 0.9) -> float:
+    """The first ``xs[i]`` with ``ys[i] >= thr`` (xs in increasing order); NaN if ``ys`` never gets there."""
+    xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+    if xs.shape != ys.shape or xs.ndim != 1:
+        raise ValueError(f"xs and ys must be 1-D of the same length; got shapes {xs.shape} and {ys.shape}")
+    if len(xs) > 1 and np.any(np.diff(xs) <= 0):
+        raise ValueError("xs must be strictly increasing")
+    hit = np.nonzero(ys >= thr)[0]
+    return float(xs[hit[0]]) if len(hit) else float("nan")
+
+
+def censored_median(values: Sequence[float]) -> float:
+    """Median of steps-to-threshold where NaN means *never* (ranked last): NaN when half or more never got there."""
+    x = np.asarray(values, dtype=float)
+    if len(x) == 0:
+        return float("nan")
+    m = np.median(np.where(np.isnan(x), np.inf, x))
+    return float(m) if np.isfinite(m) else float("nan")
+
+
+def describe(values: Sequence[float], n_boot: int = 10_000, seed: int = 0, level: float = 0.95) -> dict:
+    """n, mean, std (ddof=1), ci_low, ci_high of the non-NaN values."""
+    x = np.asarray(values, dtype=float).ravel()
+    x = x[~np.isnan(x)]
+    lo, hi = bootstrap_ci(x, n_boot, seed, level)
+    return {
+        "n": len(x),
+        "mean": float(x.mean()) if len(x) else float("nan"),
+        "std": float(x.std(ddof=1)) if len(x) > 1 else float("nan"),
+        "ci_low": lo,
+        "ci_high": hi,
+    }
+
+
+# -------------------------------------------------------------------------------------------------
+# Finding and grouping runs
+# -------------------------------------------------------------------------------------------------
+
+
+def find_runs(root: str | Path) -> list[Path]:
+    """Run directories (with a metrics.csv) in ``root`` (or ``root`` itself), minus a sweep's unfinished runs."""
+    root = Path(root)
+    if not root.is_dir():
+        raise FileNotFoundError(f"{root} is not a directory")
+    if (root / "metrics.csv").exists():
+        return [root]
+    runs = sorted(p.parent for p in root.rglob("metrics.csv"))
+    manifest = root / "manifest.json"
+    if manifest.exists():
+        try:
+            status = {r["name"]: r["status"] for r in json.loads(manifest.read_text())["runs"]}
+        except (json.JSONDecodeError, KeyError, TypeError):
+            status = {}
+        runs = [r for r in runs if status.get(str(r.relative_to(root)), "done") == "done"]
+    if not runs:
+        raise FileNotFoundError(f"{root} holds no run directories (directories with a metrics.csv)")
+    return runs
+
+
+def _run_config(run_dir: Path) -> tuple[dict, int | None]:
+    """(the config that defines a group, the seed) of a run directory."""
+    path = run_dir / "config.json"
+    if not path.exists():  # metrics only: group by the name without its _s<seed> suffix
+        m = re.fullmatch(r"(.*)_s(\d+)", run_dir.name)
+        return ({"name": m.group(1)}, int(m.group(2))) if m else ({"name": run_dir.name}, None)
+    data = json.loads(path.read_text())
+    key = {k: v for k, v in data.items() if k not in _META}
+    train = dict(key.get("train", {}))
+    seed = train.pop("seed", None)
+    key["train"] = train
+    return key, seed
+
+
+def _flatten(d: dict, prefix: str = "") -> dict[str, object]:
+    out = {}
+    for k, v in d.items():
+        path = f"{prefix}{k}"
+        if isinstance(v, dict) and v:
+            out.update(_flatten(v, path + "."))
+        else:
+            out[path] = v
+    return out
+
+
+def _fmt(v) -> str:
+    if isinstance(v, list):
+        return ",".join(_fmt(x) for x in v)
+    if isinstance(v, float):
+        return f"{v:g}"
+    return str(v)
+
+
+def group_runs(run_dirs: Sequence[str | Path]) -> dict[str, list[Path]]:
+    """Runs grouped by config (all but the seed), each group labelled by what tells it from the others."""
+    configs, seeds, order = {}, {}, []
+    for d in map(Path, run_dirs):
+        key, seed = _run_config(d)
+        text = json.dumps(key, sort_keys=True)
+        if text not in configs:
+            configs[text] = (key, [])
+            order.append(text)
+        configs[text][1].append(d)
+        seeds[d] = seed
+    flat = {t: _flatten(configs[t][0]) for t in order}
+    paths = sorted({p for f in flat.values() for p in f}, key=lambda p: (p != "train.algo", p))
+    differ = []
+    for p in paths:
+        if len({json.dumps(f.get(p), sort_keys=True) for f in flat.values()}) == 1:
+            continue
+        if p.startswith("sections.") and p.count(".") >= 2:
+            section = p.split(".", 2)[1]  # a section some algorithms lack: told apart by the algorithm already
+            if not all(any(q.startswith(f"sections.{section}.") for q in f) for f in flat.values()):
+                continue
+        differ.append(p)
+    short = {}
+    for p in differ:
+        last = p.rsplit(".", 1)[-1]
+        short[p] = last if sum(q.rsplit(".", 1)[-1] == last for q in differ) == 1 else p.removeprefix("sections.")
+    groups: dict[str, list[Path]] = {}
+    for t in order:
+        f = flat[t]
+        if differ:
+            label = ", ".join(f"{short[p]}={_fmt(f.get(p, '-'))}" for p in differ)
+        else:
+            label = " ".join(str(f[p]).split("/")[-1] for p in ("train.algo", "train.env_id") if p in f) or "runs"
+        if label in groups:  # different configs that print alike
+            label = f"{label} #{sum(g.startswith(label) for g in groups) + 1}"
+        groups[label] = sorted(configs[t][1], key=lambda d: (seeds[d] is None, seeds[d] or 0, d.name))
+    return groups
+
+
+# -------------------------------------------------------------------------------------------------
+# Alignment
+# -------------------------------------------------------------------------------------------------
+
+
+def _read(run_dir: Path) -> list[dict]:
+    from hrl_edu.train import read_metrics
+
+    return read_metrics(run_dir)
+
+
+def _budget_fn(run_dir: Path):
+    path = run_dir / "config.json"
+    if not path.exists():
+        return None
+    train = json.loads(path.read_text()).get("train", {})
+    every, total = train.get("eval_every"), train.get("total_steps")
+    if not every or not total:
+        return None
+    return lambda s: int(total) if s >= total else int(every * (s // every))
+
+
+def align(run_dirs: Sequence[str | Path], metric: str = "eval_success_rate") -> tuple[np.ndarray, np.ndarray, bool]:
+    """``(env steps, values (runs, points), exact)`` of one metric, on the steps every run has.
+
+    ``exact`` is True when the runs share their evaluation steps (the shortest run's steps are in every
+    other); otherwise rows are put at their budgets (see the module docstring).
+    """
+    run_dirs = [Path(d) for d in run_dirs]
+    if not run_dirs:
+        raise ValueError("no run directories given")
+    series = []
+    for d in run_dirs:
+        rows = _read(d)
+        if not rows or metric not in rows[0]:
+            raise ValueError(f"{d}: metrics.csv has no column {metric!r}; columns: {sorted(rows[0]) if rows else []}")
+        series.append([(int(r["env_steps"]), float(r[metric])) for r in rows])
+    common = set.intersection(*({s for s, _ in ser} for ser in series))
+    exact = len(common) >= min(len(ser) for ser in series)
+    if not exact:
+        fns = [_budget_fn(d) for d in run_dirs]
+        if all(fn is not None for fn in fns):
+            series = [[(fn(s), v) for s, v in ser] for fn, ser in zip(fns, series, strict=True)]
+            common = set.intersection(*({s for s, _ in ser} for ser in series))
+    if not common:
+        raise ValueError(f"the runs {[d.name for d in run_dirs]} share no evaluation steps: were they evaluated on the same schedule?")
+    xs = sorted(common)
+    maps = [dict(ser) for ser in series]
+    return np.array(xs), np.array([[m[x] for x in xs] for m in maps], dtype=float), exact
+
+
+# -------------------------------------------------------------------------------------------------
+# The report
+# -------------------------------------------------------------------------------------------------
+
+
+def report(
+    root: str | Path,
+    out: str | Path | None = None,
+    metrics: Sequence[str] = DEFAULT_METRICS,
+    threshold: float = 0.9,
+    threshold_metric: str = "eval_success_rate",
+    n_boot: int = 10_000,
+    seed: int = 0,
+    level: float = 0.95,
+    plots: bool = True,
+) -> dict:
+    """Write report.csv, steps_to_threshold.csv and the curves for the runs under ``root``; returns the tables.
+
+    Returns ``{"groups": {label: [run dirs]}, "rows": report rows, "thresholds": per-run rows,
+    "summary": per-group rows, "files": [paths written]}``.
+    """
+    root = Path(root)
+    out = Path(out) if out is not None else root
+    out.mkdir(parents=True, exist_ok=True)
+    groups = group_runs(find_runs(root))
+    if metrics is DEFAULT_METRICS:  # the defaults the runs have; a metric asked for by name must be there
+        available = set(_read(next(iter(groups.values()))[0])[0])
+        metrics = [m for m in metrics if m in available] or list(metrics)
+    metrics = list(metrics)
+
+    rows = []
+    finals: dict[str, dict] = {}
+    exact_all = True
+    for label, dirs in groups.items():
+        for metric in metrics:
+            xs, ys, exact = align(dirs, metric)
+            exact_all &= exact
+            for j, x in enumerate(xs):
+                rows.append({"group": label, "metric": metric, "env_steps": int(x),
+                             **describe(ys[:, j], n_boot, seed, level)})
+            finals.setdefault(label, {})[metric] = rows[-1]
+
+    thresholds, summary = [], []
+    for label, dirs in groups.items():
+        per_seed = []
+        for d in dirs:
+            run_rows = _read(d)
+            if run_rows and threshold_metric in run_rows[0]:
+                steps = steps_to_threshold([r["env_steps"] for r in run_rows], [r[threshold_metric] for r in run_rows], threshold)
+            else:
+                steps = float("nan")
+            per_seed.append(steps)
+            thresholds.append({"group": label, "run": str(d.relative_to(root)) if d != root else d.name,
+                               "seed": _run_config(d)[1], "metric": threshold_metric, "threshold": threshold,
+                               "env_steps": steps if math.isnan(steps) else int(steps)})
+        reached = [s for s in per_seed if not math.isnan(s)]
+        final = finals[label].get(metrics[0], {})
+        summary.append({
+            "group": label, "n": len(dirs), "metric": metrics[0], "env_steps": final.get("env_steps"),
+            "mean": final.get("mean"), "std": final.get("std"), "ci_low": final.get("ci_low"),
+            "ci_high": final.get("ci_high"), "reached": len(reached),
+            "median_steps_to_threshold": censored_median(per_seed),
+        })
+
+    files = [out / "report.csv", out / "steps_to_threshold.csv"]
+    _write_csv(files[0], rows, ["group", "metric", "env_steps", "n", "mean", "std", "ci_low", "ci_high"])
+    _write_csv(files[1], thresholds, ["group", "run", "seed", "metric", "threshold", "env_steps"])
+    if plots:
+        for metric in metrics:
+            files += _plot(groups, metric, out / f"curves_{metric}", exact_all)
+    return {"groups": groups, "rows": rows, "thresholds": thresholds, "summary": summary, "files": files}
+
+
+def _write_csv(path: Path, rows: list[dict], cols: list[str]) -> None:
+    with path.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=cols)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("" if isinstance(r[k], float) and math.isnan(r[k]) else r[k]) for k in cols})
+
+
+def _plot(groups: dict[str, list[Path]], metric: str, stem: Path, exact: bool) -> list[Path]:
+    import matplotlib.pyplot as plt
+
+    from hrl_edu import plots
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    if exact:
+        plots.learning_curves(groups, metric, ax=ax, spread="std")
+    else:  # budgets, not exact steps: the same picture from the aligned arrays
+        for label, dirs in groups.items():
+            xs, ys, _ = align(dirs, metric)
+            mean, std = ys.mean(0), ys.std(0)
+            (line,) = ax.plot(xs, mean, label=f"{label} (n={len(dirs)})")
+            ax.fill_between(xs, mean - std, mean + std, color=line.get_color(), alpha=0.2)
+        ax.set_xlabel("env steps (budget)")
+        ax.set_ylabel(metric.replace("_", " "))
+        if metric.endswith("success_rate"):
+            ax.set_ylim(-0.03, 1.03)
+        ax.grid(alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    paths = [stem.with_suffix(".png"), stem.with_suffix(".svg")]
+    for p in paths:
+        fig.savefig(p, dpi=120)
+    plt.close(fig)
+    return paths
+
+
+def format_summary(result: dict, threshold: float) -> str:
+    """The per-group summary as an aligned text table (what ``hrl-edu report`` prints)."""
+    lines = []
+    summary = result["summary"]
+    if not summary:
+        return ""
+    metric = summary[0]["metric"]
+    width = max(len(s["group"]) for s in summary)
+    lines.append(f"{'group':<{width}}  n  final {metric} mean +- std [95% CI]        steps to {threshold:g} (median, reached)")
+    for s in summary:
+        ci = "[n<2]" if _missing(s["ci_low"]) else f"[{s['ci_low']:.3f}, {s['ci_high']:.3f}]"
+        std = "-" if _missing(s["std"]) else f"{s['std']:.3f}"
+        med = s["median_steps_to_threshold"]
+        med = "never" if _missing(med) else f"{med:.0f}"
+        lines.append(f"{s['group']:<{width}}  {s['n']}  {s['mean']:.3f} +- {std} {ci} at {s['env_steps']} steps"
+                     f"    {med} ({s['reached']}/{s['n']})")
+    return "\n".join(lines)
+
+
+def _missing(x) -> bool:
+    return x is None or (isinstance(x, float) and math.isnan(x))

@@ -81,7 +81,19 @@ reached, or because the env's time ran out, has not been given a fair test.
 
 Training schedule: after every training episode, ``updates_per_episode`` updates per level on
 batches drawn uniformly from that level's buffer (after ``learning_starts_episodes``
-episodes, and once the buffer holds ``min_buffer_size`` transitions).
+episodes, and once the buffer holds ``min_buffer_size`` transitions). Hindsight goals are
+relabelled when they are *stored* (end of each attempt), so a buffer holds exactly the
+transitions the level learns from, each tagged with its kind (:func:`episode_transitions`).
+
+Greedy evaluation (``train=False``): no noise and no subgoal tests at any level, nothing
+stored; as in Levy's test mode the top level may keep proposing subgoals until the env's
+time limit (``eval_until_timeout``), while training stops it after :math:`H_{top}` subgoals.
+
+What to expect on ``PointFourRooms-v0`` (2 levels, measured): the defaults (no target networks,
+as in the papers) reached 0.8 greedy success in about 60k env steps on one seed but on another
+the level-0 critic saturated at :math:`Q \approx 0` and never recovered; with target networks
+(``ddpg.use_target_networks=true``) six seeds out of six reached 0.8 within 40k-80k steps
+(``tests/test_hac.py``'s learning check uses that).
 
 Shapes (``S`` = ``obs["observation"]`` size, ``G`` = task goal size, ``U`` = subgoal size,
 ``A`` = env action size)
@@ -226,14 +238,20 @@ class HACConfig:
         # and leaves the levels/time_scales *length* check to check_lengths() (agent build time):
         # `--set levels=3 --set time_scales=10,10,10` passes through a state with 3 levels, 2 scales.
         if isinstance(self.levels, bool) or not isinstance(self.levels, (int, np.integer)) or self.levels < 1:
-            raise ValueError(f"levels must be an int >= 1 (1 = flat, 2 or 3 as in the papers); got {self.levels!r}")
+            raise ValueError(
+                f"levels must be an int >= 1 (1 = flat, 2 or 3 as in the papers); got {self.levels!r}"
+            )
         self.levels = int(self.levels)
         try:
             scales = tuple(self.time_scales)
         except TypeError:
-            raise ValueError(f"time_scales must be a tuple of ints >= 1, one per level; got {self.time_scales!r}") from None
+            raise ValueError(
+                f"time_scales must be a tuple of ints >= 1, one per level; got {self.time_scales!r}"
+            ) from None
         if not scales or any(isinstance(h, bool) or not float(h).is_integer() or h < 1 for h in scales):
-            raise ValueError(f"time_scales must be ints >= 1, one per level (level 0 first); got {self.time_scales!r}")
+            raise ValueError(
+                f"time_scales must be ints >= 1, one per level (level 0 first); got {self.time_scales!r}"
+            )
         scales = tuple(int(h) for h in scales)
         if len(scales) != self.levels and scales == default_time_scales(len(scales)):
             scales = default_time_scales(self.levels)  # still a default: follow the number of levels
@@ -241,7 +259,9 @@ class HACConfig:
         if self.learner not in LEARNERS:
             raise ValueError(f"learner must be one of {sorted(LEARNERS)}; got {self.learner!r}")
         if self.hindsight_goal not in HINDSIGHT_GOALS:
-            raise ValueError(f"hindsight_goal must be one of {list(HINDSIGHT_GOALS)}; got {self.hindsight_goal!r}")
+            raise ValueError(
+                f"hindsight_goal must be one of {list(HINDSIGHT_GOALS)}; got {self.hindsight_goal!r}"
+            )
         for name in ("subgoal_test_prob", "random_action_prob", "gamma"):
             if not 0.0 <= getattr(self, name) <= 1.0:
                 raise ValueError(f"{name} must be in [0, 1]; got {getattr(self, name)!r}")
@@ -276,7 +296,14 @@ class HACConfig:
 #: itself for now (the switches where Levy's and CHAC's code differ); per-env presets come later.
 PRESETS: dict[str, dict[str, dict]] = {
     "levy": {"hac": {"hindsight_goal": "hac", "n_hindsight_goals": 2, "clip_target": True}},
-    "chac": {"hac": {"hindsight_goal": "hac", "n_hindsight_goals": 2, "clip_target": False, "time_scales": (27, 27)}},
+    "chac": {
+        "hac": {
+            "hindsight_goal": "hac",
+            "n_hindsight_goals": 2,
+            "clip_target": False,
+            "time_scales": (27, 27),
+        }
+    },
 }
 
 
@@ -376,7 +403,12 @@ def hindsight_goal_transitions(
     }
     # HAC: a hindsight goal that is reached ends the level's task -> terminated = [r == 0].
     out = her.relabel(
-        batch, next_achieved[goal_idx], np.ones(n, bool), reward_fn, terminate_on_success=True, goal_key="goal"
+        batch,
+        next_achieved[goal_idx],
+        np.ones(n, bool),
+        reward_fn,
+        terminate_on_success=True,
+        goal_key="goal",
     )
     return {"row": rows, "goal": out["goal"], "reward": out["reward"], "terminated": out["terminated"]}
 
@@ -398,10 +430,14 @@ def buffer_capacity(level: int, config: HACConfig) -> int:
     config.check_lengths()
     H = config.time_scales
     n_goals = config.n_hindsight_goals if config.hindsight_goal == "hac" else config.n_sampled_goal
-    per_attempt = H[level] * (1 + n_goals) + (math.ceil(config.subgoal_test_prob * H[level]) if level > 0 else 0)
+    per_attempt = H[level] * (1 + n_goals) + (
+        math.ceil(config.subgoal_test_prob * H[level]) if level > 0 else 0
+    )
     attempts = int(np.prod(H[level + 1 :], dtype=np.int64)) if level + 1 < len(H) else 1
     worst_attempt = H[level] * (2 + n_goals)
-    return int(max(worst_attempt, min(config.max_buffer_size, per_attempt * attempts * config.buffer_episodes)))
+    return int(
+        max(worst_attempt, min(config.max_buffer_size, per_attempt * attempts * config.buffer_episodes))
+    )
 
 
 # -------------------------------------------------------------------------------------------------
@@ -521,6 +557,8 @@ class HAC:
         self.n_updates = 0  # update rounds done (one round = updates_per_episode per level)
         self._record: list[list[dict]] | None = None
         self._batch = None  # preallocated update batches, per level (built on first update)
+        #: ``hook(level, batch) -> dict | None`` called on every sampled batch before the update (see :meth:`update`)
+        self.batch_hooks: list[Callable[[int, dict], dict | None]] = []
 
     # ------------------------------------------------------------------------------ episode
     def run_episode(
@@ -568,7 +606,11 @@ class HAC:
         if on_step is not None:
             on_step(self._markers())
 
-        stats = {"steps": self._steps, "return": self._return, "is_success": float(self._info.get("is_success", 0.0))}
+        stats = {
+            "steps": self._steps,
+            "return": self._return,
+            "is_success": float(self._info.get("is_success", 0.0)),
+        }
         for j in range(1, cfg.levels):
             if self._proposed[j]:
                 stats[f"l{j}_subgoal_success"] = float(self._hit[j] / self._proposed[j])
@@ -639,7 +681,9 @@ class HAC:
         """Execute a primitive action and recompute which level's goal is reached at the new state."""
         if self._on_step is not None:
             self._on_step(self._markers())
-        obs, reward, terminated, truncated, info = self._env.step(action.astype(self.action_dtype, copy=False))
+        obs, reward, terminated, truncated, info = self._env.step(
+            action.astype(self.action_dtype, copy=False)
+        )
         self._steps += 1
         self._return += float(reward)
         self._info = info
@@ -670,13 +714,24 @@ class HAC:
         T, P = lvl.n, lvl.n_pen
         goal = np.asarray(self._goals[lvl.index], np.float32)
         hg = hindsight_goal_transitions(
-            lvl.ag2[:T], lvl.reward_fn, self.rng, cfg.hindsight_goal, cfg.n_sampled_goal, cfg.n_hindsight_goals
+            lvl.ag2[:T],
+            lvl.reward_fn,
+            self.rng,
+            cfg.hindsight_goal,
+            cfg.n_sampled_goal,
+            cfg.n_hindsight_goals,
         )
         rows = hg["row"]
         n_hg = rows.size
         episode = {
             "obs": np.concatenate([lvl.s[:T], lvl.s[rows], lvl.pen_s[:P]]),
-            "goal": np.concatenate([np.broadcast_to(goal, (T, lvl.goal_dim)), hg["goal"], np.broadcast_to(goal, (P, lvl.goal_dim))]),
+            "goal": np.concatenate(
+                [
+                    np.broadcast_to(goal, (T, lvl.goal_dim)),
+                    hg["goal"],
+                    np.broadcast_to(goal, (P, lvl.goal_dim)),
+                ]
+            ),
             "action": np.concatenate([lvl.a[:T], lvl.a[rows], lvl.pen_a[:P]]),
             "reward": np.concatenate([lvl.r[:T], hg["reward"], np.full(P, -float(lvl.H), np.float32)]),
             "next_obs": np.concatenate([lvl.s2[:T], lvl.s2[rows], lvl.pen_s2[:P]]),
@@ -695,23 +750,38 @@ class HAC:
 
     # ------------------------------------------------------------------------------ learning
     def update(self) -> dict[str, float]:
-        """``updates_per_episode`` updates per level, on uniform batches of its buffer. Returns mean losses ``l{i}_*``."""
+        """``updates_per_episode`` updates per level, on uniform batches of its buffer. Returns mean losses ``l{i}_*``.
+
+        Before each learner step, every function in :attr:`batch_hooks` is called as
+        ``hook(level, batch)``; ``batch`` holds float32 ``obs, goal, action, reward, next_obs,
+        terminated`` and int8 ``kind`` (codes of :data:`KINDS`), each ``(B, ...)``. A hook may set
+        ``batch["reward"]`` to a new ``(B,)`` array (e.g. curiosity's ``eta r_e + (1 - eta) r_c``) and
+        may return a dict of floats, averaged into the stats as ``l{level}_{key}``. Hooks keep (and
+        checkpoint) their own state.
+        """
         cfg = self.config
         out: dict[str, float] = {}
         if self._batch is None:
             self._batch = [
-                {k: np.zeros((cfg.batch_size, *shape), np.float32) for k, shape in lvl.buffer.fields.items() if k != "kind"}
+                {
+                    k: np.zeros((cfg.batch_size, *shape), lvl.buffer.dtypes[k])
+                    for k, shape in lvl.buffer.fields.items()
+                }
                 for lvl in self.levels
             ]
-        for lvl, batch in zip(self.levels, self._batch, strict=True):
+        for lvl, arrays in zip(self.levels, self._batch, strict=True):
             buf = lvl.buffer
             if len(buf) <= cfg.min_buffer_size or len(buf) == 0 or cfg.updates_per_episode == 0:
                 continue
             sums: dict[str, float] = defaultdict(float)
             for _ in range(cfg.updates_per_episode):
                 idx = buf.sample_indices(cfg.batch_size, self.rng)
-                for k, arr in batch.items():
+                for k, arr in arrays.items():
                     np.take(buf.data[k], idx, axis=0, out=arr)  # into the preallocated batch
+                batch = dict(arrays)  # a hook may replace entries; the preallocated arrays stay ours
+                for hook in self.batch_hooks:
+                    for k, v in (hook(lvl.index, batch) or {}).items():
+                        sums[k] += v
                 for k, v in lvl.learner.update(batch).items():
                     sums[k] += v
             out.update({f"l{lvl.index}_{k}": v / cfg.updates_per_episode for k, v in sums.items()})
@@ -753,7 +823,9 @@ class HAC:
         self.n_updates = int(state["n_updates"])
 
 
-def episode_transitions(agent: HAC, env: gym.Env, seed: int | None = None, update: bool = False) -> list[dict]:
+def episode_transitions(
+    agent: HAC, env: gym.Env, seed: int | None = None, update: bool = False
+) -> list[dict]:
     """Play one *training* episode and return, per level, the transitions it stored, with their kind.
 
     Returns a list (level 0 first) of dicts of arrays: ``obs``, ``goal``, ``action``, ``reward``,
@@ -790,7 +862,11 @@ def episode_transitions(agent: HAC, env: gym.Env, seed: int | None = None, updat
 def _check_subgoal_space(u, obs_dim: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The env's subgoal bounds and threshold, checked; ValueError naming what is wrong."""
     name = type(u).__name__
-    missing = [a for a in ("subgoal_low", "subgoal_high", "subgoal_threshold", "project_to_subgoal") if not hasattr(u, a)]
+    missing = [
+        a
+        for a in ("subgoal_low", "subgoal_high", "subgoal_threshold", "project_to_subgoal")
+        if not hasattr(u, a)
+    ]
     if missing:
         raise ValueError(
             f"HAC with 2+ levels needs the env to define a subgoal space: {name} lacks {missing} "
@@ -814,7 +890,9 @@ def _check_subgoal_space(u, obs_dim: int) -> tuple[np.ndarray, np.ndarray, np.nd
     try:
         proj = np.asarray(u.project_to_subgoal(np.zeros(obs_dim)))
     except NotImplementedError:
-        raise ValueError(f"{name}.project_to_subgoal is not implemented; HAC with 2+ levels needs it") from None
+        raise ValueError(
+            f"{name}.project_to_subgoal is not implemented; HAC with 2+ levels needs it"
+        ) from None
     if proj.shape != low.shape:
         raise ValueError(
             f"{name}.project_to_subgoal(state) returned shape {proj.shape}; it must match the subgoal bounds {low.shape}"
@@ -824,8 +902,13 @@ def _check_subgoal_space(u, obs_dim: int) -> tuple[np.ndarray, np.ndarray, np.nd
 
 #: fields HAC sets in every level's learner config (from HACConfig), per learner
 _CONTROLLED = {
-    "ddpg": {"q_bound": "time_scales", "gamma": "gamma", "clip_target": "clip_target",
-             "noise_std": "atomic_noise / subgoal_noise", "random_action_prob": "random_action_prob"},
+    "ddpg": {
+        "q_bound": "time_scales",
+        "gamma": "gamma",
+        "clip_target": "clip_target",
+        "noise_std": "atomic_noise / subgoal_noise",
+        "random_action_prob": "random_action_prob",
+    },
     "sac": {"q_bound": "time_scales", "gamma": "gamma", "clip_target": "clip_target"},
 }
 
@@ -833,7 +916,11 @@ _CONTROLLED = {
 def _check_template(template, cfg: HACConfig) -> None:
     """Refuse a learner template that sets a field HAC controls (it would be silently ignored)."""
     fresh = type(template)()
-    hac_values = {"gamma": cfg.gamma, "clip_target": cfg.clip_target, "random_action_prob": cfg.random_action_prob}
+    hac_values = {
+        "gamma": cfg.gamma,
+        "clip_target": cfg.clip_target,
+        "random_action_prob": cfg.random_action_prob,
+    }
     for name, hac_field in _CONTROLLED[cfg.learner].items():
         value = getattr(template, name)
         if value != getattr(fresh, name) and (name not in hac_values or value != hac_values[name]):
@@ -844,23 +931,33 @@ def _check_template(template, cfg: HACConfig) -> None:
 
 
 def _compact_buffer_state(buf: EpisodeReplay) -> dict:
-    """``buf.state_dict()`` without the never-written tail of the storage (a fresh 1e6 buffer is mostly zeros)."""
+    """``buf.state_dict()`` without the never-written tail of its arrays (a fresh 1e6 buffer is mostly zeros)."""
     state = buf.state_dict()
     used = buf.capacity if buf.n_transitions >= buf.capacity else buf.pos
     state["data"] = {k: v[:used].copy() for k, v in state["data"].items()}
+    for k in _SLOT_ARRAYS:
+        state[k] = state[k][:used].copy()
     state["used"] = used
     return state
 
 
+#: per-slot bookkeeping arrays of an EpisodeReplay state, trimmed like the data
+_SLOT_ARRAYS = ("ep_start", "ep_len", "valid")
+
+
 def _load_compact_buffer_state(buf: EpisodeReplay, state: dict) -> None:
+    """Inverse of :func:`_compact_buffer_state`: pad the arrays back to the capacity, then load."""
     state = dict(state)
     used = int(state.pop("used", buf.capacity))
-    data = {}
-    for k, v in state["data"].items():
-        full = np.zeros((buf.capacity, *buf.fields[k]), buf.dtypes[k])
+
+    def pad(v, shape, dtype):
+        full = np.zeros((buf.capacity, *shape), dtype)
         full[:used] = v
-        data[k] = full
-    state["data"] = data
+        return full
+
+    state["data"] = {k: pad(v, buf.fields[k], buf.dtypes[k]) for k, v in state["data"].items()}
+    for k in _SLOT_ARRAYS:
+        state[k] = pad(state[k], (), getattr(buf, k).dtype)
     buf.load_state_dict(state)
 
 
@@ -873,7 +970,9 @@ def _defaults(env: gym.Env, preset: str | None) -> dict:
     sections = {"hac": HACConfig(), "ddpg": DDPGConfig(use_target_networks=False), "sac": SACConfig()}
     if preset is not None:
         if preset not in PRESETS:
-            raise ValueError(f"hac: unknown preset {preset!r}; allowed: {', '.join(sorted(PRESETS))} (or none)")
+            raise ValueError(
+                f"hac: unknown preset {preset!r}; allowed: {', '.join(sorted(PRESETS))} (or none)"
+            )
         for section, values in PRESETS[preset].items():
             sections[section] = dataclasses.replace(sections[section], **values)
     return sections
@@ -894,4 +993,3 @@ _train.register(
         "hindsight goals and subgoal testing",
     ),
 )
-

@@ -54,7 +54,11 @@ class PlaneEnv(gym.Env):
         return np.asarray(state)[..., :2].copy()
 
     def _obs(self):
-        return {"observation": self.pos.copy(), "achieved_goal": self.pos.copy(), "desired_goal": self.goal.copy()}
+        return {
+            "observation": self.pos.copy(),
+            "achieved_goal": self.pos.copy(),
+            "desired_goal": self.goal.copy(),
+        }
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
@@ -125,9 +129,13 @@ def small_ddpg(**kw) -> DDPGConfig:
 # ------------------------------------------------------------------------------------ pure helpers
 def test_pure_helpers():
     assert hac.goal_reward(True) == (0.0, 1.0) and hac.goal_reward(False) == (-1.0, 0.0)
-    np.testing.assert_array_equal(hac.hindsight_action(0, [0.3, -1.0], False, [9.0, 9.0]), np.float32([0.3, -1.0]))
+    np.testing.assert_array_equal(
+        hac.hindsight_action(0, [0.3, -1.0], False, [9.0, 9.0]), np.float32([0.3, -1.0])
+    )
     np.testing.assert_array_equal(hac.hindsight_action(1, [1.0, 1.0], True, [0.9, 0.95]), [1.0, 1.0])
-    np.testing.assert_array_equal(hac.hindsight_action(1, [1.0, 1.0], False, [0.2, 0.5]), np.float32([0.2, 0.5]))
+    np.testing.assert_array_equal(
+        hac.hindsight_action(1, [1.0, 1.0], False, [0.2, 0.5]), np.float32([0.2, 0.5])
+    )
     assert hac.subgoal_penalty(True, True, 25) == (-25.0, 1.0)
     assert hac.subgoal_penalty(True, False, 25) is None
     assert hac.subgoal_penalty(False, True, 25) is None
@@ -330,6 +338,38 @@ def test_one_two_three_levels_run_an_episode(levels):
     env.close()
 
 
+def test_sac_learner_at_every_level():
+    from hrl_edu.sac import SACConfig
+
+    env = gym.make(FOUR_ROOMS)
+    agent = HAC(env, small_config(learner="sac"), SACConfig(hidden=(32, 32)), seed=0)
+    assert all(lvl.learner.config.q_bound == lvl.H for lvl in agent.levels)
+    stats = agent.run_episode(env, train=True, seed=0)
+    assert "l0_critic_loss" in stats and "l1_critic_loss" in stats
+    with pytest.raises(ValueError, match="SACConfig"):
+        HAC(env, small_config(learner="sac"), small_ddpg())
+    env.close()
+
+
+def test_batch_hook_sees_kinds_and_replaces_rewards():
+    env = gym.make(FOUR_ROOMS)
+    agent = HAC(env, small_config(subgoal_test_prob=1.0, updates_per_episode=3), small_ddpg(), seed=0)
+    seen = []
+
+    def hook(level, batch):
+        assert batch["kind"].dtype == np.int8 and batch["reward"].shape == (64,)
+        seen.append((level, set(np.unique(batch["kind"]).tolist())))
+        batch["reward"] = np.zeros(64, np.float32)  # e.g. a curiosity-mixed reward
+        return {"hook_mean": 1.0}
+
+    agent.batch_hooks.append(hook)
+    stats = agent.run_episode(env, train=True, seed=0)
+    assert [lvl for lvl, _ in seen] == [0, 0, 0, 1, 1, 1]
+    assert stats["l0_hook_mean"] == 1.0 and stats["l1_hook_mean"] == 1.0
+    assert any(hac.SUBGOAL_TEST in kinds for lvl, kinds in seen if lvl == 1)
+    env.close()
+
+
 # ------------------------------------------------------------------------------------ checkpoints
 def test_checkpoint_round_trip_gives_identical_greedy_actions():
     env = gym.make(FOUR_ROOMS)
@@ -447,14 +487,37 @@ def test_cli_train_writes_per_level_metrics(tmp_path):
     from hrl_edu import cli
 
     out = tmp_path / "run"
-    argv = ["train", "hac", "PointFourRooms-v0", "--levels", "2", "--steps", "1000", "--out", str(out), "--quiet"]
-    for kv in ("learning_starts_episodes=0", "updates_per_episode=2", "batch_size=64", "min_buffer_size=0",
-               "eval_episodes=2", "eval_every=500"):
+    argv = [
+        "train",
+        "hac",
+        "PointFourRooms-v0",
+        "--levels",
+        "2",
+        "--steps",
+        "1000",
+        "--out",
+        str(out),
+        "--quiet",
+    ]
+    for kv in (
+        "learning_starts_episodes=0",
+        "updates_per_episode=2",
+        "batch_size=64",
+        "min_buffer_size=0",
+        "eval_episodes=2",
+        "eval_every=500",
+    ):
         argv += ["--set", kv]
     assert cli.main(argv) == 0
     rows = train_mod.read_metrics(out)
     assert len(rows) == 2 and rows[-1]["env_steps"] >= 1000
-    for col in ("eval_success_rate", "l0_critic_loss", "l1_critic_loss", "l1_subgoal_success", "l1_penalty_share"):
+    for col in (
+        "eval_success_rate",
+        "l0_critic_loss",
+        "l1_critic_loss",
+        "l1_subgoal_success",
+        "l1_penalty_share",
+    ):
         assert col in rows[-1] and not math.isnan(rows[-1][col]), col
     run = train_mod.load_run(out)
     assert isinstance(run.agent, HAC) and run.sections["hac"].levels == 2
@@ -465,7 +528,15 @@ def test_cli_train_writes_per_level_metrics(tmp_path):
 # ------------------------------------------------------------------------------------ learning check
 @pytest.mark.slow
 def test_two_level_hac_learns_four_rooms():
-    """2-level HAC reaches >= 0.8 greedy success on PointFourRooms-v0 within the budget (see the report)."""
+    """2-level HAC reaches >= 0.8 greedy success on PointFourRooms-v0 within 100k env steps.
+
+    Greedy success on 30 fixed eval episodes every 10k steps; the test stops at the first >= 0.8.
+    Config: the HACConfig defaults (H = 20, 25; future k=4; lambda 0.3; 40 updates x 1024 per level
+    per episode) with target networks in the levels' DDPG (``use_target_networks=True``, tau 0.05):
+    without them (the papers' choice) 3 of 5 seeds reached 0.8 within 80k steps and one collapsed
+    (level-0 critic stuck at Q = 0). With them, first eval >= 0.8 at: seed 0 80k, 1 60k, 2 50k
+    (this test: 0.80 at 50k, then 1.0 at 60k), 3 40k, 4 50k, 5 50k. About 80 s of CPU.
+    """
     torch.set_num_threads(1)
     seed, budget, eval_every = 2, 100_000, 10_000
     env, eval_env = gym.make(FOUR_ROOMS), gym.make(FOUR_ROOMS)

@@ -295,14 +295,19 @@ class HACConfig:
 #: Named hyperparameter sets: {preset: {section: {field: value}}}. Two variants of the algorithm
 #: itself for now (the switches where Levy's and CHAC's code differ); per-env presets come later.
 PRESETS: dict[str, dict[str, dict]] = {
-    "levy": {"hac": {"hindsight_goal": "hac", "n_hindsight_goals": 2, "clip_target": True}},
+    # The papers' code: no target networks (Levy's README: "Removed Target Networks").
+    "levy": {
+        "hac": {"hindsight_goal": "hac", "n_hindsight_goals": 2, "clip_target": True},
+        "ddpg": {"use_target_networks": False},
+    },
     "chac": {
         "hac": {
             "hindsight_goal": "hac",
             "n_hindsight_goals": 2,
             "clip_target": False,
             "time_scales": (27, 27),
-        }
+        },
+        "ddpg": {"use_target_networks": False},
     },
 }
 
@@ -807,7 +812,7 @@ class HAC:
     def resume_state(self) -> dict:
         """Buffers, the agent's generator and counters: what ``resume.pt`` holds (with :meth:`state_dict`, an exact resume)."""
         return {
-            "buffers": [_compact_buffer_state(lvl.buffer) for lvl in self.levels],
+            "buffers": [lvl.buffer.state_dict(compact=True) for lvl in self.levels],
             "rng": self.rng.bit_generator.state,
             "train_episodes": self.train_episodes,
             "env_steps": self.env_steps,
@@ -816,7 +821,7 @@ class HAC:
 
     def load_resume_state(self, state: dict) -> None:
         for lvl, buf_state in zip(self.levels, state["buffers"], strict=True):
-            _load_compact_buffer_state(lvl.buffer, buf_state)
+            lvl.buffer.load_state_dict(buf_state)
         self.rng.bit_generator.state = state["rng"]
         self.train_episodes = int(state["train_episodes"])
         self.env_steps = int(state["env_steps"])
@@ -930,44 +935,16 @@ def _check_template(template, cfg: HACConfig) -> None:
             )
 
 
-def _compact_buffer_state(buf: EpisodeReplay) -> dict:
-    """``buf.state_dict()`` without the never-written tail of its arrays (a fresh 1e6 buffer is mostly zeros)."""
-    state = buf.state_dict()
-    used = buf.capacity if buf.n_transitions >= buf.capacity else buf.pos
-    state["data"] = {k: v[:used].copy() for k, v in state["data"].items()}
-    for k in _SLOT_ARRAYS:
-        state[k] = state[k][:used].copy()
-    state["used"] = used
-    return state
-
-
-#: per-slot bookkeeping arrays of an EpisodeReplay state, trimmed like the data
-_SLOT_ARRAYS = ("ep_start", "ep_len", "valid")
-
-
-def _load_compact_buffer_state(buf: EpisodeReplay, state: dict) -> None:
-    """Inverse of :func:`_compact_buffer_state`: pad the arrays back to the capacity, then load."""
-    state = dict(state)
-    used = int(state.pop("used", buf.capacity))
-
-    def pad(v, shape, dtype):
-        full = np.zeros((buf.capacity, *shape), dtype)
-        full[:used] = v
-        return full
-
-    state["data"] = {k: pad(v, buf.fields[k], buf.dtypes[k]) for k, v in state["data"].items()}
-    for k in _SLOT_ARRAYS:
-        state[k] = pad(state[k], (), getattr(buf, k).dtype)
-    buf.load_state_dict(state)
-
-
 # -------------------------------------------------------------------------------------------------
 # Registration with train.py
 # -------------------------------------------------------------------------------------------------
 
 
 def _defaults(env: gym.Env, preset: str | None) -> dict:
-    sections = {"hac": HACConfig(), "ddpg": DDPGConfig(use_target_networks=False), "sac": SACConfig()}
+    # DEVIATION from the papers (which drop target networks): measured on PointFourRooms, 2 levels, first greedy
+    # eval >= 0.8 within 80k steps: 6 of 6 seeds with target networks, 3 of 5 without (one level-0 critic
+    # collapsed to Q ~ 0). The faithful setting is `--preset levy` / `chac` or `--set use_target_networks=false`.
+    sections = {"hac": HACConfig(), "ddpg": DDPGConfig(use_target_networks=True), "sac": SACConfig()}
     if preset is not None:
         if preset not in PRESETS:
             raise ValueError(
@@ -989,6 +966,7 @@ _train.register(
         _defaults,
         _build,
         default_steps=200_000,
+        train_defaults={"eval_every": 10_000},
         doc="Hierarchical Actor-Critic (Levy et al. 2019): k levels of DDPG with hindsight actions, "
         "hindsight goals and subgoal testing",
     ),

@@ -402,21 +402,25 @@ class EpisodeReplay:
             raise RuntimeError("a valid slot's episode end slot disagrees about the episode")
 
     # ------------------------------------------------------------------ checkpointing
-    def state_dict(self) -> dict:
+    def state_dict(self, compact: bool = False) -> dict:
         """Everything needed to resume: config, storage (copied), bookkeeping and write head.
 
         Plain numpy arrays and python scalars, so ``torch.save`` / ``pickle`` handle it.
-        The copy doubles the storage's memory for as long as the dict lives.
+        The copy doubles the storage's memory for as long as the dict lives. ``compact=True``
+        leaves out the never-written tail of the arrays (a fresh 1e6 buffer is mostly zeros);
+        :meth:`load_state_dict` pads it back.
         """
+        used = self.capacity if (not compact or self.n_transitions >= self.capacity) else self.pos
         return {
             "version": _STATE_VERSION,
             "capacity": self.capacity,
             "fields": {k: tuple(v) for k, v in self.fields.items()},
             "dtypes": {k: v.str for k, v in self.dtypes.items()},
-            "data": {k: v.copy() for k, v in self.data.items()},
-            "ep_start": self.ep_start.copy(),
-            "ep_len": self.ep_len.copy(),
-            "valid": self.valid.copy(),
+            "used": used,
+            "data": {k: v[:used].copy() for k, v in self.data.items()},
+            "ep_start": self.ep_start[:used].copy(),
+            "ep_len": self.ep_len[:used].copy(),
+            "valid": self.valid[:used].copy(),
             "pos": self.pos,
             "head": self._head,
             "n_valid": self._n_valid,
@@ -444,11 +448,14 @@ class EpisodeReplay:
                 f"(capacity, fields, dtypes) = {theirs}, this buffer has {ours}; "
                 "build the buffer with EpisodeReplay.from_state_dict(state) instead"
             )
+        used = int(state.get("used", self.capacity))  # a compact state holds only the written prefix
         for k in self.fields:
-            np.copyto(self.data[k], state["data"][k])
-        np.copyto(self.ep_start, state["ep_start"])
-        np.copyto(self.ep_len, state["ep_len"])
-        np.copyto(self.valid, state["valid"])
+            self.data[k][used:] = 0
+            np.copyto(self.data[k][:used], state["data"][k])
+        for name, fill in (("ep_start", 0), ("ep_len", 0), ("valid", False)):
+            arr = getattr(self, name)
+            arr[used:] = fill
+            np.copyto(arr[:used], state[name])
         self.pos = int(state["pos"])
         self._head = int(state["head"])
         self._n_valid = int(state["n_valid"])

@@ -235,7 +235,7 @@ class FlatAgent:
         self.learner.load_state_dict(state["learner"])
 
     def resume_state(self) -> dict:
-        return {"buffer": self.buffer.state_dict(), "rng": self.rng.bit_generator.state, "env_steps": self.env_steps}
+        return {"buffer": self.buffer.state_dict(compact=True), "rng": self.rng.bit_generator.state, "env_steps": self.env_steps}
 
     def load_resume_state(self, state: dict) -> None:
         self.buffer.load_state_dict(state["buffer"])
@@ -259,6 +259,8 @@ class AlgoSpec:
     build: Callable[[gym.Env, dict, int], object]
     default_steps: int = 20_000
     doc: str = ""
+    train_defaults: dict = field(default_factory=dict)
+    """TrainConfig fields this algorithm sets differently (e.g. a sparser eval schedule for long episodes)."""
 
 
 def _flat(learner: str, use_her: bool) -> AlgoSpec:
@@ -555,7 +557,7 @@ def train(
         if (out / "checkpoint.pt").exists() or (out / "metrics.csv").exists():
             raise FileExistsError(f"{out} already holds a run; pass --resume to continue it or choose another --out")
         env = make_env(env_id, **env_kwargs)
-        train_cfg = TrainConfig(algo=algo, env_id=env.spec.id if env.spec else env_id, seed=seed)
+        train_cfg = TrainConfig(algo=algo, env_id=env.spec.id if env.spec else env_id, seed=seed, **spec.train_defaults)
         train_cfg.total_steps = steps if steps is not None else spec.default_steps
         sections = spec.defaults(env, preset)
         apply_overrides(sections, train_cfg, overrides or {})

@@ -492,3 +492,20 @@ def test_hac_relabel_episode_relabels_every_transition_with_every_goal():
         assert np.array_equal(e["terminated"], hit.astype(np.float32))
         assert np.array_equal(e["obs"], ep["obs"])
     assert np.all(ep["desired_goal"] == FAR)  # input untouched
+
+
+def test_compact_state_dict_round_trip_equals_full():
+    from hrl_edu.replay import EpisodeReplay, goal_fields
+
+    buf = EpisodeReplay(1000, goal_fields(3, 2, 2))
+    rng = np.random.default_rng(0)
+    for T in (5, 7):
+        buf.add_episode({k: rng.normal(size=(T, *s)).astype(np.float32) for k, s in buf.fields.items()})
+    compact = buf.state_dict(compact=True)
+    assert compact["data"]["obs"].shape[0] == 12  # only the written slots
+    back = EpisodeReplay.from_state_dict(compact)
+    full = EpisodeReplay.from_state_dict(buf.state_dict())
+    for k in buf.fields:
+        np.testing.assert_array_equal(back.data[k], full.data[k])
+    np.testing.assert_array_equal(back.valid, full.valid)
+    np.testing.assert_array_equal(back.sample_indices(50, np.random.default_rng(1)), buf.sample_indices(50, np.random.default_rng(1)))

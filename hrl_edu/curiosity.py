@@ -175,3 +175,67 @@ class Curiosity:
         self.model.load_state_dict(s["model"])
         self.opt.load_state_dict(s["opt"])
         self.minmax.load_state_dict(s["minmax"])
+
+
+# ------------------------------------------------------------------------------------------------
+# CHAC = HAC + one Curiosity per level, plugged in through HAC's batch hooks
+# ------------------------------------------------------------------------------------------------
+
+
+def _chac_classes():
+    """Build the CHAC agent class lazily (hac imports train, which loads this module as a plugin)."""
+    from hrl_edu import hac
+
+    class CHAC(hac.HAC):
+        """HAC whose every level learns from ``eta r_e + (1 - eta) r_c`` (see the module docstring)."""
+
+        def __init__(self, env, config, learner_config, curiosity_config: CuriosityConfig, seed: int = 0):
+            super().__init__(env, config, learner_config, seed=seed)
+            self.curiosity_config = curiosity_config
+            self.curiosity = [
+                Curiosity(self.obs_dim, lvl.act_dim, curiosity_config, capacity=lvl.buffer.capacity, seed=seed + 1000 + i)
+                for i, lvl in enumerate(self.levels)
+            ]
+            self.batch_hooks.append(self._curiosity_hook)
+
+        def _curiosity_hook(self, level: int, batch: dict) -> dict:
+            cur = self.curiosity[level]
+            mixed, info = cur.reward(batch, penalty_mask=batch["kind"] == hac.SUBGOAL_TEST)
+            batch["reward"] = mixed
+            info["fw_loss"] = cur.train_step(batch)
+            return info
+
+        def state_dict(self) -> dict:
+            return {**super().state_dict(), "curiosity": [c.state_dict() for c in self.curiosity]}
+
+        def load_state_dict(self, state: dict) -> None:
+            super().load_state_dict(state)
+            if "curiosity" not in state:
+                raise ValueError("this checkpoint has no forward models: it was saved by plain HAC, not CHAC")
+            for c, s in zip(self.curiosity, state["curiosity"], strict=True):
+                c.load_state_dict(s)
+
+    return CHAC
+
+
+def _register() -> None:
+    from hrl_edu import hac
+    from hrl_edu import train as _train
+
+    base = _train.ALGORITHMS["hac"]
+    CHAC = _chac_classes()
+
+    def defaults(env, preset):
+        return {**base.defaults(env, preset), "curiosity": CuriosityConfig()}
+
+    def build(env, sections, seed):
+        cfg = sections["hac"]
+        return CHAC(env, cfg, sections[cfg.learner], sections["curiosity"], seed=seed)
+
+    _train.register("chac", _train.AlgoSpec(defaults, build, default_steps=base.default_steps,
+                                            train_defaults=base.train_defaults,
+                                            doc="Curious HAC (Röder et al. 2020): HAC + per-level forward-model curiosity"))
+    hac.CHAC = CHAC
+
+
+_register()

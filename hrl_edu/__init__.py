@@ -9,7 +9,7 @@ from hrl_edu import render as _render
 
 _render.ensure_gl_backend(strict=False)
 
-from hrl_edu import envs as _envs  # noqa: E402  (must follow the GL choice)
+from hrl_edu import envs as _envs  # noqa: E402, F401  (must follow the GL choice; registers the envs)
 
 __version__ = "0.1.0"
 __all__ = ["__version__"]

@@ -30,7 +30,7 @@ def test_data_is_small():
 
 @pytest.mark.parametrize("entry", MANIFEST, ids=lambda e: e["name"])
 def test_checkpoints_reproduce_their_success(entry):
-    for seed, rel in zip(entry["seeds"], entry["runs"]):
+    for seed, rel in zip(entry["seeds"], entry["runs"], strict=True):
         run = train.load_run(DATA / rel)
         env = run.make_env()
         got = train.evaluate(run.agent, env, run.train_cfg.eval_episodes, run.train_cfg.eval_seed)["eval_success_rate"]

@@ -78,7 +78,7 @@ def test_compute_reward_vectorised_over_leading_axes(lead, seed):
     r = e.compute_reward(a, d, None)
     assert r.shape == tuple(lead)
     # equal to the per-element reward, and to the per-dimension threshold rule
-    flat = [e.compute_reward(x, y, None) for x, y in zip(a.reshape(-1, 2), d.reshape(-1, 2))]
+    flat = [e.compute_reward(x, y, None) for x, y in zip(a.reshape(-1, 2), d.reshape(-1, 2), strict=True)]
     np.testing.assert_array_equal(r.reshape(-1), np.array(flat))
     expect = np.where(np.all(np.abs(a - d) < 0.1, axis=-1), 0.0, -1.0)
     np.testing.assert_array_equal(r, expect)

@@ -940,6 +940,34 @@ def _check_template(template, cfg: HACConfig) -> None:
 # -------------------------------------------------------------------------------------------------
 
 
+#: Per-task settings of the papers' runs (ALGORITHMS.md sections 1-2), applied on top of PRESETS[preset].
+#: "levy" = Levy's HAC code (design_agent_and_env.py per task), "chac" = CHAC's defaults (27, 27 time scales).
+TASK_PRESETS: dict[str, dict[str, dict]] = {
+    "AntReacher-v0": {
+        "levy": {"levels": 2, "time_scales": (23, 23), "learning_starts_episodes": 25,
+                 "atomic_noise": 0.2, "subgoal_noise": 0.2, "random_action_prob": 0.3},
+        "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
+    },
+    "AntFourRooms-v0": {
+        "levy": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30,
+                 "atomic_noise": 0.2, "subgoal_noise": 0.2, "random_action_prob": 0.3},
+        "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
+    },
+    "UR5Reacher-v0": {
+        "levy": {"levels": 2, "time_scales": (25, 25), "atomic_noise": 0.1, "subgoal_noise": 0.03,
+                 "random_action_prob": 0.2},
+        "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
+    },
+    "CausalDependency-v0": {
+        "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
+    },
+    "GoalPendulum-v0": {
+        "levy": {"levels": 2, "time_scales": (32, 32), "atomic_noise": 0.1, "subgoal_noise": 0.1,
+                 "random_action_prob": 0.2},
+    },
+}
+
+
 def _defaults(env: gym.Env, preset: str | None) -> dict:
     # DEVIATION from the papers (which drop target networks): measured on PointFourRooms, 2 levels, first greedy
     # eval >= 0.8 within 80k steps: 6 of 6 seeds with target networks, 3 of 5 without (one level-0 critic
@@ -952,6 +980,10 @@ def _defaults(env: gym.Env, preset: str | None) -> dict:
             )
         for section, values in PRESETS[preset].items():
             sections[section] = dataclasses.replace(sections[section], **values)
+        task = env.spec.id.split("/")[-1] if getattr(env, "spec", None) else ""
+        task_values = TASK_PRESETS.get(task, {}).get(preset, {})
+        if task_values:
+            sections["hac"] = dataclasses.replace(sections["hac"], **task_values)
     return sections
 
 

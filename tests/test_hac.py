@@ -553,3 +553,20 @@ def test_two_level_hac_learns_four_rooms():
                 break
     print(f"HAC four rooms: {history} in {time.perf_counter() - start:.0f} s")
     assert history[-1][1] >= 0.8, f"greedy success by env steps: {history}"
+
+
+def test_task_presets_reproduce_the_papers_setups():
+    from hrl_edu import train as _train
+
+    _train._load_plugins()
+    spec = _train.ALGORITHMS["hac"]
+    env = _train.make_env("AntFourRooms-v0")
+    levy = spec.defaults(env, "levy")
+    assert levy["hac"].time_scales == (27, 27) and levy["hac"].learning_starts_episodes == 30
+    assert levy["hac"].clip_target and not levy["ddpg"].use_target_networks
+    ur5 = spec.defaults(_train.make_env("UR5Reacher-v0"), "levy")["hac"]
+    assert (ur5.time_scales, ur5.atomic_noise, ur5.subgoal_noise, ur5.random_action_prob) == ((25, 25), 0.1, 0.03, 0.2)
+    chac = spec.defaults(_train.make_env("CausalDependency-v0"), "chac")["hac"]
+    assert chac.time_scales == (27, 27) and not chac.clip_target
+    with pytest.raises(ValueError, match="unknown preset 'hiro'"):
+        spec.defaults(env, "hiro")

@@ -1,0 +1,194 @@
+"""HSAC-DCL against its baselines, over seeds: the paper's claims measured at a budget that runs here.
+
+Variants (``--variants``, default all):
+
+================================  ============================================================
+``sac``, ``sac-her``              flat SAC without / with HER (``hrl_edu.train``)
+``hsac-ng``, ``hsac-paper``       hierarchy, options practised uniformly, Ng / paper shaping
+``dcl-<variant>-<shaping>``       hierarchy + dynamic curriculum; variant in paper | reverse |
+                                  lp (learning_progress); shaping in ng | paper
+================================  ============================================================
+
+Metrics per run (greedy evaluations every ``--eval-every`` steps, ``--eval-episodes`` fixed goals):
+
+* ``avg_return``: mean of the evaluation returns over the whole run (the paper's "average reward",
+  an area under the curve); ``avg_return01`` the same on the paper's +1/0 reward scale
+  (``return + episode length``: steps spent at the goal), on which "% higher" is meaningful;
+* ``final_success``: greedy success rate at the end; ``final_return``;
+* ``steps_to_threshold``: first evaluation with success >= ``--threshold`` (empty if never).
+
+Writes into ``--out`` (default ``data/hsac_dcl``): ``runs/<variant>_<env>_s<seed>/`` (run dirs),
+``results.csv`` (one row per run; run dirs keep config.json and metrics.csv, checkpoint.pt only for the first seed
+by default, never resume.pt), ``summary.csv`` (per variant: mean, std over seeds), ``curves.png``,
+and ``meta.json`` (command, commit, date, settings). Runs already complete in ``runs/`` are reused,
+so an interrupted benchmark continues where it stopped.
+
+    python benchmarks/bench_hsac_dcl.py                         # ArmReach, 10000 steps, seeds 0 1 2
+    python benchmarks/bench_hsac_dcl.py --env ArmPush7DoF-v0 --steps 10000 --variants sac-her hsac-ng dcl-paper-ng
+    python benchmarks/bench_hsac_dcl.py --smoke                 # seconds: checks the script only
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime
+import json
+import math
+import shlex
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+CURRICULA = {"paper": "paper", "reverse": "reverse", "lp": "learning_progress"}
+
+
+def variants() -> dict[str, tuple[str, dict]]:
+    """name -> (algorithm, overrides)."""
+    out = {"sac-her": ("sac-her", {}), "sac": ("sac", {})}
+    for shaping in ("ng", "paper"):  # Ng shaping first: the most informative runs finish first
+        out[f"hsac-{shaping}"] = ("hsac", {"shaping": shaping})
+        for short, variant in CURRICULA.items():
+            out[f"dcl-{short}-{shaping}"] = ("hsac-dcl", {"shaping": shaping, "curriculum.variant": variant})
+    return out
+
+
+def run_metrics(run_dir: Path, threshold: float, ep_len: int) -> dict:
+    from hrl_edu import train
+
+    rows = train.read_metrics(run_dir)
+    rets = np.array([r["eval_return"] for r in rows], dtype=float)
+    succ = np.array([r["eval_success_rate"] for r in rows], dtype=float)
+    hit = [r["env_steps"] for r in rows if r["eval_success_rate"] >= threshold]
+    return {
+        "avg_return": float(rets.mean()),
+        "avg_return01": float(rets.mean() + ep_len),
+        "final_return": float(rets[-1]),
+        "final_success": float(succ[-1]),
+        "max_success": float(succ.max()),
+        "steps_to_threshold": hit[0] if hit else "",
+        "env_steps": int(rows[-1]["env_steps"]),
+        "wall_s": float(rows[-1]["wall_s"]),
+    }
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--env", default="ArmReach7DoF-v0")
+    p.add_argument("--steps", type=int, default=10000)
+    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    p.add_argument("--variants", nargs="+", default=["all"], help=f"'all' or some of: {' '.join(variants())}")
+    p.add_argument("--eval-every", type=int, default=1000)
+    p.add_argument("--eval-episodes", type=int, default=20)
+    p.add_argument("--threshold", type=float, default=0.5, help="success rate for steps_to_threshold")
+    p.add_argument("--hidden", default="64,64", help="hidden widths of every SAC net (flat and sub-controllers)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="extra override for hsac runs")
+    p.add_argument("--out", default=str(ROOT / "data" / "hsac_dcl"))
+    p.add_argument("--keep-resume", action="store_true", help="keep resume.pt (replay buffers) in the run dirs")
+    p.add_argument("--checkpoints", choices=("all", "first-seed", "none"), default="first-seed",
+                   help="which runs keep checkpoint.pt (data/ stays small; videos need one trained agent)")
+    p.add_argument("--smoke", action="store_true", help="tiny sizes: check that everything runs")
+    args = p.parse_args(argv)
+
+    import torch
+
+    from hrl_edu import hsac, plots, train  # noqa: F401  (hsac registers hsac / hsac-dcl)
+
+    torch.set_num_threads(1)
+    table = variants()
+    chosen = list(table) if args.variants == ["all"] else args.variants
+    unknown = [v for v in chosen if v not in table]
+    if unknown:
+        p.error(f"unknown variants {unknown}; allowed: {' '.join(table)}")
+    if args.smoke:
+        args.steps, args.eval_every, args.eval_episodes, args.seeds = 300, 150, 2, args.seeds[:1]
+    out = Path(args.out)
+    (out / "runs").mkdir(parents=True, exist_ok=True)
+    env = train.make_env(args.env if "/" in args.env else f"hrl_edu/{args.env}")
+    ep_len = env.spec.max_episode_steps
+    env.close()
+    extra = dict(kv.split("=", 1) for kv in args.set)
+
+    results = []
+    for name in chosen:
+        algo, ov = table[name]
+        for seed in args.seeds:
+            run_dir = out / "runs" / f"{name}_{args.env.split('-')[0]}_s{seed}"
+            overrides = {"eval_every": str(args.eval_every), "eval_episodes": str(args.eval_episodes), **ov}
+            overrides["hidden" if algo in ("sac", "sac-her") else "sac.hidden"] = args.hidden
+            if algo.startswith("hsac"):
+                overrides["meta.hidden"] = args.hidden
+                overrides.update(extra)
+            if args.smoke:
+                overrides.update(learning_starts="100", batch_size="32")
+                if algo.startswith("hsac"):
+                    overrides["meta_batch_size"] = "8"
+            done = (run_dir / "metrics.csv").exists() and train.read_metrics(run_dir)[-1]["env_steps"] >= args.steps
+            if not done:
+                t = time.perf_counter()
+                train.train(algo, args.env, steps=args.steps, seed=seed, out=run_dir, overrides=overrides,
+                            progress=False, overwrite=True)
+                print(f"{name:<18} seed {seed}: {time.perf_counter() - t:6.1f} s", flush=True)
+                if not args.keep_resume:  # replay buffers: megabytes each, not needed to load or plot a run
+                    (run_dir / "resume.pt").unlink(missing_ok=True)
+                if args.checkpoints == "none" or (args.checkpoints == "first-seed" and seed != args.seeds[0]):
+                    (run_dir / "checkpoint.pt").unlink(missing_ok=True)  # curves need metrics.csv only
+            row = {"variant": name, "algo": algo, "seed": seed, **run_metrics(run_dir, args.threshold, ep_len),
+                   "run": str(run_dir.relative_to(out))}
+            results.append(row)
+            print("   ", {k: row[k] for k in ("avg_return", "final_success", "steps_to_threshold")}, flush=True)
+
+    with (out / "results.csv").open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(results[0]))
+        w.writeheader()
+        w.writerows(results)
+
+    summary = []
+    for name in chosen:
+        rs = [r for r in results if r["variant"] == name]
+        row = {"variant": name, "n_seeds": len(rs)}
+        for key in ("avg_return", "avg_return01", "final_success", "final_return"):
+            v = np.array([r[key] for r in rs], dtype=float)
+            row[f"{key}_mean"], row[f"{key}_std"] = round(float(v.mean()), 3), round(float(v.std()), 3)
+        hits = [r["steps_to_threshold"] for r in rs if r["steps_to_threshold"] != ""]
+        row["reached_threshold"] = f"{len(hits)}/{len(rs)}"
+        row["steps_to_threshold_mean"] = round(float(np.mean(hits)), 1) if hits else ""
+        summary.append(row)
+    with (out / "summary.csv").open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(summary[0]))
+        w.writeheader()
+        w.writerows(summary)
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4))
+    groups = {name: [out / r["run"] for r in results if r["variant"] == name] for name in chosen}
+    plots.learning_curves(groups, "eval_success_rate", ax=axes[0], title=f"{args.env}: greedy success")
+    plots.learning_curves(groups, "eval_return", ax=axes[1], title=f"{args.env}: greedy return")
+    fig.tight_layout()
+    fig.savefig(out / "curves.png", dpi=110)
+
+    meta = {
+        "command": " ".join(shlex.quote(a) for a in [sys.executable, *sys.argv]),
+        "commit": train.git_commit(),
+        "date": datetime.date.today().isoformat(),
+        "env": args.env, "steps": args.steps, "seeds": args.seeds, "variants": chosen, "hidden": args.hidden,
+        "eval_every": args.eval_every, "eval_episodes": args.eval_episodes, "threshold": args.threshold,
+        "extra_overrides": extra, "smoke": args.smoke,
+    }
+    (out / "meta.json").write_text(json.dumps(meta, indent=2))
+    for row in summary:
+        print(row)
+    if not all(math.isfinite(r["avg_return"]) for r in results):
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

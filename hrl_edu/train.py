@@ -601,6 +601,8 @@ def train(
 
     from tqdm.auto import tqdm
 
+    writer = _tensorboard_writer(out)
+
     bar = tqdm(total=train_cfg.total_steps, initial=min(env_steps, train_cfg.total_steps), disable=not progress,
                desc=f"{algo} {train_cfg.env_id.split('/')[-1]} seed {train_cfg.seed}", unit="step")
     start = time.perf_counter()
@@ -625,6 +627,11 @@ def train(
             while next_eval <= env_steps:
                 next_eval += train_cfg.eval_every
             _write_metrics(out / "metrics.csv", rows)
+            if writer is not None:
+                for k, v in row.items():
+                    if k != "env_steps":
+                        writer.add_scalar(k, v, env_steps)
+                writer.flush()
             _atomic_torch_save({"agent": agent.state_dict(), "env_steps": env_steps}, out / "checkpoint.pt")
             _atomic_torch_save(
                 {
@@ -639,9 +646,22 @@ def train(
             )
             bar.set_postfix(success=f"{row['eval_success_rate']:.2f}")
     bar.close()
+    if writer is not None:
+        writer.close()
     env.close()
     eval_env.close()
     return out
+
+
+def _tensorboard_writer(out: Path):
+    """A TensorBoard writer into ``out/tb`` when the ``tensorboard`` package is installed (optional), else None."""
+    if os.environ.get("HRL_EDU_TENSORBOARD", "1") == "0":
+        return None
+    try:
+        from torch.utils.tensorboard import SummaryWriter
+    except ImportError:  # tensorboard not installed: metrics.csv is the record
+        return None
+    return SummaryWriter(log_dir=str(out / "tb"))
 
 
 def _read_rows(out: Path) -> list[dict]:

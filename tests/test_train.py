@@ -155,3 +155,10 @@ def test_non_dict_observation_space_is_refused():
 def test_non_vectorised_compute_reward_is_detected():
     with pytest.raises((TypeError, ValueError), match="vectori"):
         train.check_goal_env(_NotVectorisedEnv())
+
+
+def test_tensorboard_logs_when_installed(tmp_path):
+    pytest.importorskip("tensorboard")
+    out = _run(tmp_path)
+    events = list((out / "tb").glob("events.out.tfevents.*"))
+    assert events and events[0].stat().st_size > 0

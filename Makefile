@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml constraints.txt
 
 ## lab: open the tutorials in JupyterLab (the main job)
 lab: $(STAMP)
-	$(BIN)/jupyter lab --notebook-dir=tutorials --port=$(PORT) $(LAB_ARGS)
+	$(BIN)/jupyter lab --notebook-dir=tutorials --port=$(PORT) $(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS)
 
 ## test: the whole suite, notebooks and slow learning checks included, at the smoke budget
 test: $(STAMP)

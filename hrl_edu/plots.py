@@ -18,9 +18,14 @@ from hrl_edu.train import read_metrics
 def aligned(run_dirs: Sequence[str | Path], metric: str = "eval_success_rate", x: str = "env_steps"):
     """Stack one metric of several runs on their common ``x`` values.
 
-    Runs evaluated on the same schedule share their env_steps; rows at other steps are dropped
-    (and a run lacking the metric raises, naming it). Returns (x values, array (runs, points)).
+    Evaluations happen at the first episode end past each scheduled point, so seeds of the same
+    config evaluate at slightly different env steps (e.g. 45,107 vs 45,019). Each row is therefore
+    placed at its scheduled budget, ``floor(env_steps / eval_every) * eval_every`` (``eval_every``
+    from the run's config.json). Budgets all runs share are kept; a run lacking the metric raises,
+    naming it. Returns (budgets, array (runs, points)).
     """
+    import json
+
     if not run_dirs:
         raise ValueError("no run directories given")
     series = []
@@ -29,7 +34,9 @@ def aligned(run_dirs: Sequence[str | Path], metric: str = "eval_success_rate", x
         if not rows or metric not in rows[0]:
             have = sorted(rows[0]) if rows else []
             raise ValueError(f"{d}: metrics.csv has no column {metric!r}; columns: {have}")
-        series.append({int(r[x]): r[metric] for r in rows})
+        cfg = Path(d) / "config.json"
+        every = json.loads(cfg.read_text())["train"]["eval_every"] if (x == "env_steps" and cfg.exists()) else 1
+        series.append({int(r[x]) // every * every: r[metric] for r in rows})
     common = sorted(set.intersection(*(set(s) for s in series)))
     if not common:
         raise ValueError(f"the runs share no {x} values: were they evaluated on the same schedule?")

@@ -174,7 +174,10 @@ def group_runs(run_dirs: Sequence[str | Path]) -> dict[str, list[Path]]:
             continue
         if p.startswith("sections.") and p.count(".") >= 2:
             section = p.split(".", 2)[1]  # a section some algorithms lack: told apart by the algorithm already
-            if not all(any(q.startswith(f"sections.{section}.") for q in f) for f in flat.values()):
+            have = [f[p] for f in flat.values() if p in f]
+            if not all(any(q.startswith(f"sections.{section}.") for q in f) for f in flat.values()) and (
+                len({json.dumps(v, sort_keys=True) for v in have}) == 1  # differs only by being absent
+            ):
                 continue
         differ.append(p)
     short = {}
@@ -185,7 +188,7 @@ def group_runs(run_dirs: Sequence[str | Path]) -> dict[str, list[Path]]:
     for t in order:
         f = flat[t]
         if differ:
-            label = ", ".join(f"{short[p]}={_fmt(f.get(p, '-'))}" for p in differ)
+            label = ", ".join(f"{short[p]}={_fmt(f[p])}" for p in differ if p in f)  # absent fields say nothing
         else:
             label = " ".join(str(f[p]).split("/")[-1] for p in ("train.algo", "train.env_id") if p in f) or "runs"
         if label in groups:  # different configs that print alike

@@ -42,7 +42,7 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from hrl_edu.envs.base import MujocoGoalEnv, box
+from hrl_edu.envs.base import MujocoGoalEnv, box, check_action
 
 #: registered as hrl_edu/<name>: (entry point, max_episode_steps)
 SPECS = {
@@ -175,7 +175,7 @@ class _ArmEnv(MujocoGoalEnv):
     def step(self, action):
         if self._goal is None:
             raise RuntimeError("call reset() before step()")
-        a = _checked_action(action, self.action_space)
+        a = check_action(action, self.action_space)
         d = self.data
         if self.control == "ee":
             low, high = self._ee_box()
@@ -346,14 +346,3 @@ def quat_to_euler(q) -> np.ndarray:
     pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0))
     yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
     return np.array([roll, pitch, yaw])
-
-
-def _checked_action(action, space) -> np.ndarray:
-    """The action as float64, or a ValueError (the same rule as ``MujocoGoalEnv.step``: no clipping)."""
-    a = np.asarray(action, dtype=np.float64)
-    low, high = space.low, space.high
-    if a.shape != low.shape:
-        raise ValueError(f"action must have shape {low.shape}; got {a.shape}")
-    if not (np.all(a >= low - 1e-6) and np.all(a <= high + 1e-6)):
-        raise ValueError(f"action {a.tolist()} outside the action space [{low.tolist()}, {high.tolist()}]")
-    return np.clip(a, low, high)

@@ -57,6 +57,21 @@ def success_reward(achieved, desired, threshold) -> np.ndarray:
     return reached.astype(np.float32) - 1.0
 
 
+def check_action(action, space) -> np.ndarray:
+    """The action as float64 inside ``space``, or a ValueError naming it and the bounds.
+
+    Not clipped silently: a learner must bound its own actions. Values within 1e-6 of a bound
+    (float32 rounding) are accepted and clipped onto it.
+    """
+    a = np.asarray(action, dtype=np.float64)
+    low, high = space.low, space.high
+    if a.shape != low.shape:
+        raise ValueError(f"action must have shape {low.shape}; got {a.shape}")
+    if not (np.all(a >= low - 1e-6) and np.all(a <= high + 1e-6)):
+        raise ValueError(f"action {a.tolist()} outside the action space [{low.tolist()}, {high.tolist()}]")
+    return np.clip(a, low, high)
+
+
 class MujocoGoalEnv(gym.Env):
     """Base class: a MuJoCo model, frame skip, dict observations, sparse goal reward, rendering.
 
@@ -155,14 +170,7 @@ class MujocoGoalEnv(gym.Env):
     def step(self, action):
         if self._goal is None:
             raise RuntimeError("call reset() before step()")
-        a = np.asarray(action, dtype=np.float64)
-        low, high = self.action_space.low, self.action_space.high
-        if a.shape != low.shape:
-            raise ValueError(f"action must have shape {low.shape}; got {a.shape}")
-        # Not clipped silently: a learner should bound its own actions.
-        if not (np.all(a >= low - 1e-6) and np.all(a <= high + 1e-6)):
-            raise ValueError(f"action {a.tolist()} outside the action space [{low.tolist()}, {high.tolist()}]")
-        self.data.ctrl[:] = a
+        self.data.ctrl[:] = check_action(action, self.action_space)
         mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
         obs = self._obs()
         reward = float(success_reward(obs["achieved_goal"], self._goal, self.goal_threshold))

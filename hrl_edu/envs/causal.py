@@ -39,7 +39,7 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from hrl_edu.envs.base import MujocoGoalEnv, box
+from hrl_edu.envs.base import MujocoGoalEnv, box, check_action
 
 #: registered as hrl_edu/<name>: (entry point, max_episode_steps)
 SPECS = {
@@ -235,7 +235,7 @@ class CausalDependencyEnv(MujocoGoalEnv):
     def step(self, action):
         if self._goal is None:
             raise RuntimeError("call reset() before step()")
-        a = _checked_action(action, self.action_space)
+        a = check_action(action, self.action_space)
         d = self.data
         rod_xy = d.xpos[self._rod_body][:2]
         target = np.clip(rod_xy + ACTION_SCALE * a, TABLE_XY - ROD_RANGE, TABLE_XY + ROD_RANGE)
@@ -277,14 +277,3 @@ class CausalDependency3Env(CausalDependencyEnv):
 
     def __init__(self, **kwargs):
         super().__init__(n_buttons=3, **kwargs)
-
-
-def _checked_action(action, space) -> np.ndarray:
-    """The action as float64, or a ValueError (the same rule as ``MujocoGoalEnv.step``: no clipping)."""
-    a = np.asarray(action, dtype=np.float64)
-    low, high = space.low, space.high
-    if a.shape != low.shape:
-        raise ValueError(f"action must have shape {low.shape}; got {a.shape}")
-    if not (np.all(a >= low - 1e-6) and np.all(a <= high + 1e-6)):
-        raise ValueError(f"action {a.tolist()} outside the action space [{low.tolist()}, {high.tolist()}]")
-    return np.clip(a, low, high)

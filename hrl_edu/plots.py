@@ -7,7 +7,7 @@ A claim about learning is a curve over several seeds with its spread, never one 
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -15,17 +15,30 @@ import numpy as np
 from hrl_edu.train import read_metrics
 
 
+def budget_of(run_dir: str | Path) -> Callable[[int], int]:
+    """Map a run's env-step count to its scheduled evaluation point (its *budget*).
+
+    ``floor(steps / eval_every) * eval_every``, and ``total_steps`` for the last evaluation (which may fall
+    past it), from the run's config.json; the identity when the run has no such config.
+    """
+    import json
+
+    path = Path(run_dir) / "config.json"
+    cfg = json.loads(path.read_text()).get("train", {}) if path.exists() else {}
+    every, total = cfg.get("eval_every"), cfg.get("total_steps")
+    if not every or not total:
+        return int
+    return lambda s: int(total) if s >= total else int(every * (s // every))
+
+
 def aligned(run_dirs: Sequence[str | Path], metric: str = "eval_success_rate", x: str = "env_steps"):
     """Stack one metric of several runs on their common ``x`` values.
 
     Evaluations happen at the first episode end past each scheduled point, so seeds of the same
     config evaluate at slightly different env steps (e.g. 45,107 vs 45,019). Each row is therefore
-    placed at its scheduled budget, ``floor(env_steps / eval_every) * eval_every`` (``eval_every``
-    from the run's config.json). Budgets all runs share are kept; a run lacking the metric raises,
-    naming it. Returns (budgets, array (runs, points)).
+    placed at its scheduled budget (:func:`budget_of`). Budgets all runs share are kept; a run
+    lacking the metric raises, naming it. Returns (budgets, array (runs, points)).
     """
-    import json
-
     if not run_dirs:
         raise ValueError("no run directories given")
     series = []
@@ -34,9 +47,8 @@ def aligned(run_dirs: Sequence[str | Path], metric: str = "eval_success_rate", x
         if not rows or metric not in rows[0]:
             have = sorted(rows[0]) if rows else []
             raise ValueError(f"{d}: metrics.csv has no column {metric!r}; columns: {have}")
-        cfg = Path(d) / "config.json"
-        every = json.loads(cfg.read_text())["train"]["eval_every"] if (x == "env_steps" and cfg.exists()) else 1
-        series.append({int(r[x]) // every * every: r[metric] for r in rows})
+        budget = budget_of(d) if x == "env_steps" else int
+        series.append({budget(int(r[x])): r[metric] for r in rows})
     common = sorted(set.intersection(*(set(s) for s in series)))
     if not common:
         raise ValueError(f"the runs share no {x} values: were they evaluated on the same schedule?")

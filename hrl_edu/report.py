@@ -208,44 +208,14 @@ def _read(run_dir: Path) -> list[dict]:
     return read_metrics(run_dir)
 
 
-def _budget_fn(run_dir: Path):
-    path = run_dir / "config.json"
-    if not path.exists():
-        return None
-    train = json.loads(path.read_text()).get("train", {})
-    every, total = train.get("eval_every"), train.get("total_steps")
-    if not every or not total:
-        return None
-    return lambda s: int(total) if s >= total else int(every * (s // every))
-
-
 def align(run_dirs: Sequence[str | Path], metric: str = "eval_success_rate") -> tuple[np.ndarray, np.ndarray, bool]:
-    """``(env steps, values (runs, points), exact)`` of one metric, on the steps every run has.
+    """``(budgets, values (runs, points), exact)`` of one metric: :func:`hrl_edu.plots.aligned`, plus
+    ``exact`` = whether the runs evaluated at the very same env steps (no row had to be moved to its budget)."""
+    from hrl_edu.plots import aligned
 
-    ``exact`` is True when the runs share their evaluation steps (the shortest run's steps are in every
-    other); otherwise rows are put at their budgets (see the module docstring).
-    """
-    run_dirs = [Path(d) for d in run_dirs]
-    if not run_dirs:
-        raise ValueError("no run directories given")
-    series = []
-    for d in run_dirs:
-        rows = _read(d)
-        if not rows or metric not in rows[0]:
-            raise ValueError(f"{d}: metrics.csv has no column {metric!r}; columns: {sorted(rows[0]) if rows else []}")
-        series.append([(int(r["env_steps"]), float(r[metric])) for r in rows])
-    common = set.intersection(*({s for s, _ in ser} for ser in series))
-    exact = len(common) >= min(len(ser) for ser in series)
-    if not exact:
-        fns = [_budget_fn(d) for d in run_dirs]
-        if all(fn is not None for fn in fns):
-            series = [[(fn(s), v) for s, v in ser] for fn, ser in zip(fns, series, strict=True)]
-            common = set.intersection(*({s for s, _ in ser} for ser in series))
-    if not common:
-        raise ValueError(f"the runs {[d.name for d in run_dirs]} share no evaluation steps: were they evaluated on the same schedule?")
-    xs = sorted(common)
-    maps = [dict(ser) for ser in series]
-    return np.array(xs), np.array([[m[x] for x in xs] for m in maps], dtype=float), exact
+    xs, ys = aligned(run_dirs, metric)
+    steps = [{int(r["env_steps"]) for r in _read(Path(d))} for d in run_dirs]
+    return xs, ys, all(set(map(int, xs)) <= s for s in steps)
 
 
 # -------------------------------------------------------------------------------------------------
@@ -280,11 +250,9 @@ def report(
 
     rows = []
     finals: dict[str, dict] = {}
-    exact_all = True
     for label, dirs in groups.items():
         for metric in metrics:
-            xs, ys, exact = align(dirs, metric)
-            exact_all &= exact
+            xs, ys, _ = align(dirs, metric)
             for j, x in enumerate(xs):
                 rows.append({"group": label, "metric": metric, "env_steps": int(x),
                              **describe(ys[:, j], n_boot, seed, level)})
@@ -317,7 +285,7 @@ def report(
     _write_csv(files[1], thresholds, ["group", "run", "seed", "metric", "threshold", "env_steps"])
     if plots:
         for metric in metrics:
-            files += _plot(groups, metric, out / f"curves_{metric}", exact_all)
+            files += _plot(groups, metric, out / f"curves_{metric}")
     return {"groups": groups, "rows": rows, "thresholds": thresholds, "summary": summary, "files": files}
 
 
@@ -329,26 +297,13 @@ def _write_csv(path: Path, rows: list[dict], cols: list[str]) -> None:
             w.writerow({k: ("" if isinstance(r[k], float) and math.isnan(r[k]) else r[k]) for k in cols})
 
 
-def _plot(groups: dict[str, list[Path]], metric: str, stem: Path, exact: bool) -> list[Path]:
+def _plot(groups: dict[str, list[Path]], metric: str, stem: Path) -> list[Path]:
     import matplotlib.pyplot as plt
 
     from hrl_edu import plots
 
     fig, ax = plt.subplots(figsize=(7, 4))
-    if exact:
-        plots.learning_curves(groups, metric, ax=ax, spread="std")
-    else:  # budgets, not exact steps: the same picture from the aligned arrays
-        for label, dirs in groups.items():
-            xs, ys, _ = align(dirs, metric)
-            mean, std = ys.mean(0), ys.std(0)
-            (line,) = ax.plot(xs, mean, label=f"{label} (n={len(dirs)})")
-            ax.fill_between(xs, mean - std, mean + std, color=line.get_color(), alpha=0.2)
-        ax.set_xlabel("env steps (budget)")
-        ax.set_ylabel(metric.replace("_", " "))
-        if metric.endswith("success_rate"):
-            ax.set_ylim(-0.03, 1.03)
-        ax.grid(alpha=0.3)
-        ax.legend(loc="best", fontsize=8)
+    plots.learning_curves(groups, metric, ax=ax, spread="std")
     fig.tight_layout()
     paths = [stem.with_suffix(".png"), stem.with_suffix(".svg")]
     for p in paths:

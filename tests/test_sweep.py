@@ -147,14 +147,14 @@ def test_resume_after_kill_loses_and_repeats_nothing(tmp_path):
     killed = _runs(json.loads((out / "manifest.json").read_text()))
     assert killed[names[1]]["status"] == "running"  # what a killed sweep leaves
     assert int(sweep.run_state(out / names[1], 400)[1]) < 400
-    files = {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in (out / names[0]).iterdir()}
+    files = {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in (out / names[0]).iterdir() if p.is_file()}
     (out / names[2]).mkdir()  # as if killed before its first evaluation: nothing to resume, so it restarts
     (out / names[2] / "config.json").write_text("{}")
 
     manifest = sweep.run_sweep(spec_path, out, workers=2, progress=False)
     runs = _runs(manifest)
     assert all(runs[n]["status"] == "done" for n in names)
-    assert {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in (out / names[0]).iterdir()} == files
+    assert {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in (out / names[0]).iterdir() if p.is_file()} == files
     assert runs[names[0]]["attempts"] == 1  # not repeated
     assert runs[names[1]]["attempts"] == 2 and runs[names[1]]["resumed_from"] >= 100  # continued, not restarted
     assert runs[names[2]]["resumed_from"] is None and json.loads((out / names[2] / "config.json").read_text())["train"]

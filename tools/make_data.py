@@ -16,6 +16,7 @@ import argparse
 import datetime
 import json
 import multiprocessing
+import os
 import shutil
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -106,6 +107,7 @@ def make_parallel(names: list[str], jobs: int, done) -> None:
 
 
 def main():
+    os.environ.setdefault("HRL_EDU_TENSORBOARD", "0")  # data/ ships metrics.csv, not event files
     p = argparse.ArgumentParser()
     p.add_argument("--only", nargs="*", default=None, help="entry names (default: all)")
     p.add_argument("--jobs", type=int, default=1,

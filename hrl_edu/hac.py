@@ -528,8 +528,7 @@ class HAC:
         u = env.unwrapped
         top = cfg.levels - 1
         if cfg.levels > 1:
-            self.sub_low, self.sub_high, self.sub_threshold = _check_subgoal_space(u, self.obs_dim)
-            self.project = u.project_to_subgoal
+            self.sub_low, self.sub_high, self.sub_threshold, self.project = self._subgoal_space(u)
             sub_threshold = self.sub_threshold
 
             def sub_reward(achieved, desired, info=None):
@@ -641,16 +640,19 @@ class HAC:
             k = lvl.n
             if self._training:
                 lvl.s[k] = self._state  # copy s now: some envs update their observation arrays in place
-            action = lvl.learner.act(self._state, goal, explore)  # L6
+            action = self._propose(lvl, goal, explore)  # L6
             if i > 0:
+                start = self._sub  # where the attempt starts, in the subgoal space (for relative subgoals)
                 test = testing or (self._training and self.rng.random() < cfg.subgoal_test_prob)  # L8
-                lower_missed = self._run_level(i - 1, action, test)  # L9: level i-1 pursues the subgoal
+                # L9: level i-1 pursues the subgoal
+                lower_missed = self._run_level(i - 1, self._lower_goal(action, start), test)
                 reached = bool(self._status[i - 1])
                 self._proposed[i] += 1
                 self._hit[i] += reached
             else:
                 self._step_env(action)  # L10
                 test = lower_missed = reached = False
+                start = None
             attempts += 1
             if self._training:
                 # L11-L12: penalise a tested subgoal that the level below missed.
@@ -666,7 +668,7 @@ class HAC:
                 # L13: level 0 keeps the executed action; above, the subgoal if reached, else the subgoal
                 # that WAS reached, project_to_subgoal(s'). CRITICAL: subgoals are absolute points of the
                 # subgoal space (not offsets from s), so the hindsight action is the projection itself.
-                lvl.a[k] = hindsight_action(i, action, reached, self._sub)
+                lvl.a[k] = hindsight_action(i, action, reached, self._achieved_action(start) if i > 0 else None)
                 lvl.r[k], lvl.d[k] = goal_reward(bool(self._status[i]))  # L14-L15
                 lvl.s2[k] = self._state
                 # L16: phi_i(s') for hindsight goals. CRITICAL: the NEXT state's achieved goal.
@@ -681,6 +683,26 @@ class HAC:
         if self._training:
             self._store_attempt(lvl)  # L19
         return attempts >= lvl.H and not self._status[i]
+
+    # ----------------------------------------------- the subgoal space: what a subclass may replace
+    def _subgoal_space(self, u) -> tuple[np.ndarray, np.ndarray, np.ndarray, Callable]:
+        """``(low, high, threshold, project)`` of the subgoal space: the env's hand-designed one, checked.
+
+        :mod:`hrl_edu.rchac` replaces it with a learned representation phi(s)."""
+        low, high, thr = _check_subgoal_space(u, self.obs_dim)
+        return low, high, thr, u.project_to_subgoal
+
+    def _propose(self, lvl: _Level, goal: np.ndarray, explore: bool) -> np.ndarray:
+        """Level ``lvl``'s action for ``goal`` at the current state (Alg. 1 L6)."""
+        return lvl.learner.act(self._state, goal, explore)
+
+    def _lower_goal(self, action: np.ndarray, start: np.ndarray) -> np.ndarray:
+        """The goal the level below receives for ``action``: the absolute subgoal itself (HAC)."""
+        return action
+
+    def _achieved_action(self, start: np.ndarray) -> np.ndarray:
+        """The action that would have led where the level below went (hindsight action): project_to_subgoal(s')."""
+        return self._sub
 
     def _step_env(self, action: np.ndarray) -> None:
         """Execute a primitive action and recompute which level's goal is reached at the new state."""

@@ -171,14 +171,17 @@ class RegularisationConfig:
     """Dimension of z = phi(s) (HESS: 2)."""
     hidden: tuple[int, ...] = (100,)
     """Hidden layers of phi: one of 100 as in the RCHAC report (HESS's code uses 100, 100)."""
-    lr: float = 1e-4
-    """Adam learning rate of phi (HESS: 1e-4)."""
+    lr: float = 1e-3
+    """Adam learning rate of phi. HESS: 1e-4 with 50,000 steps per round; with our ``steps_per_update``
+    (500) 1e-4 leaves the triplet loss far from its floor (``benchmarks/phi_lr.py`` measures both)."""
     c: int = 20
     """Steps between the anchor and the far state of a triplet (HESS: the high-level interval)."""
     margin: float = 1.0
     """Margin of the far pair on the dimension-averaged squared distance."""
     interval: int = 100
     """Episodes between representation updates (I; 50-150 sensible)."""
+    first_update: int = 10
+    """Training episode after which phi is learned the first time (then every ``interval`` episodes)."""
     steps_per_update: int = 500
     """Gradient steps per representation update (HESS: 50,000 of batch 100; scaled down for a CPU)."""
     batch_size: int = 100
@@ -198,7 +201,7 @@ class RegularisationConfig:
         self.hidden = tuple(self.hidden)
         if self.stable_selection not in SELECTIONS:
             raise ValueError(f"stable_selection {self.stable_selection!r} unknown; allowed: {', '.join(SELECTIONS)}")
-        for name in ("latent_dim", "c", "interval", "steps_per_update", "batch_size"):
+        for name in ("latent_dim", "c", "interval", "first_update", "steps_per_update", "batch_size"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1; got {getattr(self, name)}")
 
@@ -221,8 +224,9 @@ class Representation:
             return self.phi(torch.as_tensor(np.asarray(states, np.float32))).numpy()
 
     def due(self, episode: int) -> bool:
-        """True every ``interval`` episodes (episode counted from 1)."""
-        return episode > 0 and episode % self.config.interval == 0
+        """True after training episode ``first_update``, then every ``interval`` episodes (counted from 1)."""
+        first, every = self.config.first_update, self.config.interval
+        return episode >= first and (episode - first) % every == 0
 
     def triplet_indices(self, ep_ids: np.ndarray, n: int, priorities: np.ndarray):
         """Anchors with a successor and a state c steps later in the same trajectory, chosen by priority."""
@@ -233,11 +237,14 @@ class Representation:
         pick = ok[prioritised_indices(priorities[ok], n, self.rng, self.config.hi_ratio)]
         return pick, pick + 1, pick + c
 
-    def update(self, states: np.ndarray, ep_ids: np.ndarray, priorities: np.ndarray | None = None) -> dict:
+    def update(self, states: np.ndarray, ep_ids: np.ndarray, priorities: np.ndarray | None = None,
+               rank: np.ndarray | None = None) -> dict:
         """One scheduled round: freeze phi_old, then ``steps_per_update`` triplet steps with the stability term.
 
         ``states`` (N, obs_dim) are consecutive states of stored trajectories and ``ep_ids`` (N,) which trajectory
-        each belongs to. Returns the losses and the updated per-state priorities.
+        each belongs to. ``rank`` (N,), lower = better fitted, chooses the states the stability term anchors
+        (default: the priorities, i.e. each state's last triplet loss, HESS; RCHAC ranks by the critic's value).
+        Returns the losses, the updated per-state priorities and the anchored indices (``stable``).
         """
         cfg = self.config
         states = np.asarray(states, np.float32)
@@ -245,7 +252,10 @@ class Representation:
         p = np.ones(len(states)) if priorities is None else np.asarray(priorities, dtype=np.float64).copy()
         regularise = self.phi_old is not None
         self.phi_old = copy.deepcopy(self.phi).requires_grad_(False)
-        stable = select_stable(p, cfg.stable_k, cfg.stable_selection) if regularise else np.array([], int)
+        if rank is not None and np.shape(rank) != (len(states),):
+            raise ValueError(f"rank must have one value per state, shape ({len(states)},); got {np.shape(rank)}")
+        ranking = p if rank is None else np.asarray(rank, dtype=np.float64)
+        stable = select_stable(ranking, cfg.stable_k, cfg.stable_selection) if regularise else np.array([], int)
         S = torch.as_tensor(states)
         slow_hist, stab_hist = [], []
         for _ in range(cfg.steps_per_update):
@@ -263,4 +273,19 @@ class Representation:
             p[a] = per.detach().numpy()  # prioritisation: remember how badly each anchor fits
             slow_hist.append(float(per.detach().mean()))
         self.updates += 1
-        return {"slowness_loss": slow_hist, "stability_loss": stab_hist, "priorities": p}
+        return {"slowness_loss": slow_hist, "stability_loss": stab_hist, "priorities": p, "stable": stable}
+
+    def state_dict(self) -> dict:
+        return {"phi": self.phi.state_dict(), "phi_old": None if self.phi_old is None else self.phi_old.state_dict(),
+                "opt": self.opt.state_dict(), "rng": self.rng.bit_generator.state, "updates": self.updates}
+
+    def load_state_dict(self, s: dict) -> None:
+        self.phi.load_state_dict(s["phi"])
+        if s["phi_old"] is None:
+            self.phi_old = None
+        else:
+            self.phi_old = copy.deepcopy(self.phi).requires_grad_(False)
+            self.phi_old.load_state_dict(s["phi_old"])
+        self.opt.load_state_dict(s["opt"])
+        self.rng.bit_generator.state = s["rng"]
+        self.updates = int(s["updates"])

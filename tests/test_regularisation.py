@@ -72,7 +72,9 @@ def test_choose_subgoal_and_active_probability():
 def test_update_interval_and_the_representation_learns():
     cfg = RegularisationConfig(c=5, interval=50, steps_per_update=150, batch_size=64, lr=3e-3, hidden=(32,))
     rep = Representation(obs_dim=2, config=cfg, seed=0)
-    assert [e for e in range(1, 201) if rep.due(e)] == [50, 100, 150, 200]
+    assert [e for e in range(1, 201) if rep.due(e)] == [10, 60, 110, 160]
+    late = Representation(4, RegularisationConfig(first_update=2, interval=3), seed=0)
+    assert [e for e in range(1, 10) if late.due(e)] == [2, 5, 8]
     # random-walk trajectories: nearby-in-time states should map close, 5-apart ones further
     rng = np.random.default_rng(0)
     trajs = [np.cumsum(rng.normal(0, 0.3, (60, 2)), 0) for _ in range(10)]

@@ -292,8 +292,8 @@ class HACConfig:
             )
 
 
-#: Named hyperparameter sets: {preset: {section: {field: value}}}. Two variants of the algorithm
-#: itself for now (the switches where Levy's and CHAC's code differ); per-env presets come later.
+#: Named hyperparameter sets: {preset: {section: {field: value}}}: the switches where Levy's and CHAC's
+#: code differ, and "tuned" (issue 5's learnability runs); per-task values are in TASK_PRESETS.
 PRESETS: dict[str, dict[str, dict]] = {
     # The papers' code: no target networks (Levy's README: "Removed Target Networks").
     "levy": {
@@ -308,6 +308,14 @@ PRESETS: dict[str, dict[str, dict]] = {
             "time_scales": (27, 27),
         },
         "ddpg": {"use_target_networks": False},
+    },
+    # The learnability set-up of issue 5 (data/runs/learn_*, tutorial 04): 2 levels, smaller batches and
+    # per-task update counts and time scales in TASK_PRESETS[task]["tuned"]. Unlike "levy"/"chac" it keeps
+    # hrl-edu's default target networks (DDPG tau 0.05; the deviation measured on PointFourRooms, see
+    # _defaults); stated here so the preset does not depend on that default.
+    "tuned": {
+        "hac": {"levels": 2, "batch_size": 256},
+        "ddpg": {"use_target_networks": True},
     },
 }
 
@@ -969,6 +977,10 @@ TASK_PRESETS: dict[str, dict[str, dict]] = {
         "levy": {"levels": 2, "time_scales": (23, 23), "learning_starts_episodes": 25,
                  "atomic_noise": 0.2, "subgoal_noise": 0.2, "random_action_prob": 0.3},
         "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
+        # (20, 25): 20 primitive steps per subgoal, 25 subgoals = the 500-step episode. 100 updates of 256
+        # per episode (0.2 per env step: the ant is slow to step and this kept a 200k run inside a session).
+        # Measured: data/runs/learn_ant_s0.
+        "tuned": {"levels": 2, "time_scales": (20, 25), "updates_per_episode": 100, "batch_size": 256},
     },
     "AntFourRooms-v0": {
         "levy": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30,
@@ -978,10 +990,21 @@ TASK_PRESETS: dict[str, dict[str, dict]] = {
     "UR5Reacher-v0": {
         "levy": {"levels": 2, "time_scales": (25, 25), "atomic_noise": 0.1, "subgoal_noise": 0.03,
                  "random_action_prob": 0.2},
+        # Levy's UR5 time scales (25 x 25 = 625 >= the 600-step episode); noise 0.1 on both levels (Levy's
+        # atomic noise; his subgoal noise is 0.03, not tried here). 300 updates of 256 per episode instead of
+        # HAC's 40 of 1024 (0.5 updates per env step): in an earlier try, 40 of 1024 stayed <= 0.2 greedy
+        # success at 60k steps.
+        # Measured: data/runs/learn_ur5_s0, _s1.
+        "tuned": {"levels": 2, "time_scales": (25, 25), "atomic_noise": 0.1, "subgoal_noise": 0.1,
+                  "updates_per_episode": 300, "batch_size": 256},
         "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
     },
     "CausalDependency-v0": {
         "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
+        # (10, 5): 10 rod moves of <= 0.05 reach a subgoal 0.5 away (the goal area's diagonal is 0.57); 5
+        # subgoals fill the 50-step episode (button first, then the goal). 20 updates of 256 per 50-step
+        # episode (0.4 updates per env step, as UR5's 300 per 600). Measured: data/runs/learn_causal_s0.
+        "tuned": {"levels": 2, "time_scales": (10, 5), "updates_per_episode": 20, "batch_size": 256},
     },
     "GoalPendulum-v0": {
         "levy": {"levels": 2, "time_scales": (32, 32), "atomic_noise": 0.1, "subgoal_noise": 0.1,

@@ -30,6 +30,8 @@ FOURROOMS = {"eval_every": "5000", "eval_episodes": "20"}
 #: one env-step budget for every FourRooms entry (HAC vs flat SAC+HER at the same budget); chosen
 #: from a measured run so the whole set fits ~30 minutes with --jobs 2 (see benchmarks/README.md)
 FOURROOMS_STEPS = 60_000
+#: learnability runs on the seed-paper tasks: an evaluation every 10k steps, 20 greedy episodes
+LEARN = {"eval_every": "10000", "eval_episodes": "20"}
 
 #: name -> (algo, env, steps, seeds, overrides)
 ENTRIES = {
@@ -44,7 +46,16 @@ ENTRIES = {
                               {"levels": "2", "subgoal_test_prob": "0", **FOURROOMS}),
     # ~4x HAC's time per env step: 2 seeds (not 3) so the set fits its time budget at the same env-step budget
     "sac-her_FourRooms": ("sac-her", "PointFourRooms-v0", FOURROOMS_STEPS, (0, 1), {"hidden": "64,64", **FOURROOMS}),
+    # issue 5's evidence of learnability: 2-level HAC with `--preset tuned` on three seed-paper tasks (tutorial 04).
+    # Budgets sized so the four runs fit ~35 minutes one after the other on one core (UR5 ~240 env steps/s,
+    # Ant ~360 with these settings).
+    "learn_ur5": ("hac", "UR5Reacher-v0", 100_000, (0, 1), LEARN),
+    "learn_causal": ("hac", "CausalDependency-v0", 100_000, (0,), LEARN),
+    "learn_ant": ("hac", "AntReacher-v0", 180_000, (0,), LEARN),
 }
+
+#: entries trained with a named preset (`hrl-edu train ... --preset NAME`); the others use none
+ENTRY_PRESETS = {"learn_ur5": "tuned", "learn_causal": "tuned", "learn_ant": "tuned"}
 
 MAX_JOBS = 2
 
@@ -55,7 +66,8 @@ def _run_seed(name: str, seed: int, progress: bool = True) -> tuple[str, float, 
     out = DATA / "runs" / f"{name}_s{seed}"
     if out.exists():
         shutil.rmtree(out)
-    train.train(algo, env, steps=steps, seed=seed, out=out, overrides=dict(overrides), progress=progress)
+    train.train(algo, env, steps=steps, seed=seed, out=out, overrides=dict(overrides), progress=progress,
+                preset=ENTRY_PRESETS.get(name))
     (out / "resume.pt").unlink()
     cfg = json.loads((out / "config.json").read_text())
     final = train.read_metrics(out)[-1]["eval_success_rate"]
@@ -70,7 +82,7 @@ def _entry(name: str, results: list[tuple[str, float, str]]) -> dict:
         "name": name,
         "algorithm": algo,
         "env": env,
-        "preset": None,
+        "preset": ENTRY_PRESETS.get(name),
         "seeds": list(seeds),
         "env_steps": steps,
         "final_greedy_success": {seed: r[1] for seed, r in zip(seeds, results, strict=True)},

@@ -45,6 +45,7 @@ from torch import nn
 from hrl_edu.nets import mlp
 
 APPLY_TO = ("all", "no_penalty")
+SIGNALS = ("surprise", "constant")
 
 
 def prediction_error(pred, target) -> np.ndarray:
@@ -112,9 +113,14 @@ class CuriosityConfig:
     """Which transitions get the bonus: ``all`` (CHAC's code, penalties included) or ``no_penalty``."""
     freeze_minmax: bool = True
     """Freeze min/max once as many errors were seen as the level's buffer holds (CHAC's code)."""
+    signal: str = "surprise"
+    """``surprise``: r_c from the forward model (CHAC). ``constant``: r_c = -1 always and no forward model is
+    trained, a control: it keeps CHAC's rescaling of the reward (eta r_e - (1 - eta)) without the surprise."""
 
     def __post_init__(self):
         self.hidden = tuple(self.hidden)
+        if self.signal not in SIGNALS:
+            raise ValueError(f"signal {self.signal!r} unknown; allowed: {', '.join(SIGNALS)}")
         if not 0.0 <= self.eta <= 1.0:
             raise ValueError(f"eta must be in [0, 1]; got {self.eta}")
         if self.apply_to not in APPLY_TO:
@@ -151,16 +157,22 @@ class Curiosity:
 
     def reward(self, batch: dict, penalty_mask: np.ndarray | None = None) -> tuple[np.ndarray, dict]:
         """The mixed reward for ``batch`` (obs, action, next_obs, reward) and diagnostics; updates min/max."""
-        err = self.error(batch["obs"], batch["action"], batch["next_obs"])
-        self.minmax.update(err)
-        r_c = normalise(err, self.minmax.lo, self.minmax.hi)
+        if self.config.signal == "constant":
+            err = np.zeros(len(batch["reward"]))
+            r_c = np.full(len(batch["reward"]), -1.0)
+        else:
+            err = self.error(batch["obs"], batch["action"], batch["next_obs"])
+            self.minmax.update(err)
+            r_c = normalise(err, self.minmax.lo, self.minmax.hi)
         mixed = mix(batch["reward"], r_c, self.config.eta)
         if self.config.apply_to == "no_penalty" and penalty_mask is not None:
             mixed[penalty_mask] = np.asarray(batch["reward"])[penalty_mask]
         return mixed, {"curiosity_mean": float(r_c.mean()), "fw_error": float(err.mean())}
 
     def train_step(self, batch: dict) -> float:
-        """One MSE step of the forward model on (s, a) -> s'."""
+        """One MSE step of the forward model on (s, a) -> s' (none for the constant control: returns 0)."""
+        if self.config.signal == "constant":
+            return 0.0
         obs, act, nxt = (torch.as_tensor(np.asarray(batch[k], np.float32)) for k in ("obs", "action", "next_obs"))
         loss = ((self.model(obs, act) - nxt) ** 2).mean()
         self.opt.zero_grad(set_to_none=True)
@@ -182,6 +194,29 @@ class Curiosity:
 # ------------------------------------------------------------------------------------------------
 
 
+def attach(agent, config: CuriosityConfig, seed: int = 0) -> list[Curiosity]:
+    """Give every level of a HAC ``agent`` its forward model and add the curiosity reward as a batch hook.
+
+    The hook runs after the hooks already attached (so a reward another hook recomputes is the r_e mixed
+    here), replaces ``batch["reward"]`` by ``eta r_e + (1 - eta) r_c`` and trains the forward model on the
+    same batch. Returns the per-level :class:`Curiosity` objects (the caller checkpoints them).
+    """
+    from hrl_edu import hac
+
+    models = [Curiosity(agent.obs_dim, lvl.act_dim, config, capacity=lvl.buffer.capacity, seed=seed + 1000 + i)
+              for i, lvl in enumerate(agent.levels)]
+
+    def hook(level: int, batch: dict) -> dict:
+        cur = models[level]
+        mixed, info = cur.reward(batch, penalty_mask=batch["kind"] == hac.SUBGOAL_TEST)
+        batch["reward"] = mixed
+        info["fw_loss"] = cur.train_step(batch)
+        return info
+
+    agent.batch_hooks.append(hook)
+    return models
+
+
 def _chac_classes():
     """Build the CHAC agent class lazily (hac imports train, which loads this module as a plugin)."""
     from hrl_edu import hac
@@ -192,18 +227,7 @@ def _chac_classes():
         def __init__(self, env, config, learner_config, curiosity_config: CuriosityConfig, seed: int = 0):
             super().__init__(env, config, learner_config, seed=seed)
             self.curiosity_config = curiosity_config
-            self.curiosity = [
-                Curiosity(self.obs_dim, lvl.act_dim, curiosity_config, capacity=lvl.buffer.capacity, seed=seed + 1000 + i)
-                for i, lvl in enumerate(self.levels)
-            ]
-            self.batch_hooks.append(self._curiosity_hook)
-
-        def _curiosity_hook(self, level: int, batch: dict) -> dict:
-            cur = self.curiosity[level]
-            mixed, info = cur.reward(batch, penalty_mask=batch["kind"] == hac.SUBGOAL_TEST)
-            batch["reward"] = mixed
-            info["fw_loss"] = cur.train_step(batch)
-            return info
+            self.curiosity = attach(self, curiosity_config, seed)
 
         def state_dict(self) -> dict:
             return {**super().state_dict(), "curiosity": [c.state_dict() for c in self.curiosity]}

@@ -653,7 +653,7 @@ class HAC:
                 start = self._sub  # where the attempt starts, in the subgoal space (for relative subgoals)
                 test = testing or (self._training and self.rng.random() < cfg.subgoal_test_prob)  # L8
                 # L9: level i-1 pursues the subgoal
-                lower_missed = self._run_level(i - 1, self._lower_goal(action, start), test)
+                lower_missed = self._run_level(i - 1, self._lower_goal(i, action, start), test)
                 reached = bool(self._status[i - 1])
                 self._proposed[i] += 1
                 self._hit[i] += reached
@@ -676,7 +676,7 @@ class HAC:
                 # L13: level 0 keeps the executed action; above, the subgoal if reached, else the subgoal
                 # that WAS reached, project_to_subgoal(s'). CRITICAL: subgoals are absolute points of the
                 # subgoal space (not offsets from s), so the hindsight action is the projection itself.
-                lvl.a[k] = hindsight_action(i, action, reached, self._achieved_action(start) if i > 0 else None)
+                lvl.a[k] = hindsight_action(i, action, reached, self._achieved_action(i, start) if i > 0 else None)
                 lvl.r[k], lvl.d[k] = goal_reward(bool(self._status[i]))  # L14-L15
                 lvl.s2[k] = self._state
                 # L16: phi_i(s') for hindsight goals. CRITICAL: the NEXT state's achieved goal.
@@ -704,12 +704,12 @@ class HAC:
         """Level ``lvl``'s action for ``goal`` at the current state (Alg. 1 L6)."""
         return lvl.learner.act(self._state, goal, explore)
 
-    def _lower_goal(self, action: np.ndarray, start: np.ndarray) -> np.ndarray:
-        """The goal the level below receives for ``action``: the absolute subgoal itself (HAC)."""
+    def _lower_goal(self, level: int, action: np.ndarray, start: np.ndarray) -> np.ndarray:
+        """The goal level ``level - 1`` receives for ``action``: the absolute subgoal itself (HAC)."""
         return action
 
-    def _achieved_action(self, start: np.ndarray) -> np.ndarray:
-        """The action that would have led where the level below went (hindsight action): project_to_subgoal(s')."""
+    def _achieved_action(self, level: int, start: np.ndarray) -> np.ndarray:
+        """The action of ``level`` that would have led where the level below went (hindsight action): project_to_subgoal(s')."""
         return self._sub
 
     def _step_env(self, action: np.ndarray) -> None:

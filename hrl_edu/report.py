@@ -63,6 +63,26 @@ def bootstrap_ci(values: Sequence[float], n_boot: int = 10_000, seed: int = 0, l
     return float(lo), float(hi)
 
 
+def bootstrap_diff_ci(a: Sequence[float], b: Sequence[float], n_boot: int = 10_000, seed: int = 0,
+                      level: float = 0.95) -> tuple[float, float]:
+    """Percentile bootstrap interval of ``mean(a) - mean(b)`` for two independent groups (e.g. seeds of two
+    variants): each group resampled with replacement on its own. Fewer than two values in a group: (nan, nan).
+
+    With 3 seeds per group the interval is optimistic (few distinct resamples); read it beside the values.
+    """
+    if not 0 < level < 1:
+        raise ValueError(f"level must be in (0, 1); got {level}")
+    x, y = (np.asarray(v, dtype=float).ravel() for v in (a, b))
+    x, y = x[~np.isnan(x)], y[~np.isnan(y)]
+    if len(x) < 2 or len(y) < 2:
+        return float("nan"), float("nan")
+    rng = np.random.default_rng(seed)
+    diff = (x[rng.integers(0, len(x), (n_boot, len(x)))].mean(1) - y[rng.integers(0, len(y), (n_boot, len(y)))].mean(1))
+    alpha = (1 - level) / 2
+    lo, hi = np.quantile(diff, [alpha, 1 - alpha])
+    return float(lo), float(hi)
+
+
 def steps_to_threshold(xs: Sequence[float], ys: Sequence[float], thr: float = 0.9) -> float:
     """The first ``xs[i]`` with ``ys[i] >= thr`` (xs in increasing order); NaN if ``ys`` never gets there."""
     xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)

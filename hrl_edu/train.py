@@ -300,7 +300,7 @@ def _algo(name: str) -> AlgoSpec:
 
 
 #: modules that register algorithms when imported
-PLUGINS = ("hrl_edu.hac", "hrl_edu.curiosity", "hrl_edu.hsac")
+PLUGINS = ("hrl_edu.hac", "hrl_edu.curiosity", "hrl_edu.rchac", "hrl_edu.hsac")
 
 
 def _load_plugins() -> None:

@@ -1,0 +1,358 @@
+r"""HAC in a learned subgoal space (HESS's regularised representation), and RCHAC = that + CHAC's curiosity.
+
+The RCHAC report (building on Röder et al.'s CHAC and Li et al.'s HESS, ICLR 2022) asks whether a learned,
+*stable* subgoal representation helps Curious HAC when nobody hands the agent a subgoal space. This module
+gives the two agents needed to ask it, on top of :class:`hrl_edu.hac.HAC`:
+
+* ``hac-reg``: HAC whose subgoal space is :math:`z = \phi(s)` (:mod:`hrl_edu.regularisation`), learned every
+  ``interval`` episodes from the states the agent visited. The env's ``project_to_subgoal`` is never read.
+* ``rchac``: ``hac-reg`` + one forward model per level (:func:`hrl_edu.curiosity.attach`), and the report's
+  choice of the anchored states: ranked by the top level's critic instead of by the triplet loss.
+
+How the pieces plug into HAC (2 levels shown; more levels use the same rule at every level above 0)
+---------------------------------------------------------------------------------------------------
+Write :math:`\bar\phi(s) = \phi(s) / \kappa` for what HAC sees (``latent_scale`` :math:`\kappa`, see the trap).
+
+* **Subgoals are offsets** (HESS: ``relative_subgoals=True``). The top level outputs
+  :math:`\Delta \in [-b, b]^d`; level 0 receives the absolute target :math:`z^* = \bar\phi(s_0) + \Delta`
+  (:math:`s_0` the state where the attempt starts) and is rewarded for reaching it:
+
+  .. math:: r_0(s', z^*) = 0 \text{ if } \max_k |\bar\phi(s')_k - z^*_k| < \epsilon \text{ else } -1 .
+
+  The hindsight action of a missed subgoal is the offset that *was* achieved,
+  :math:`\bar\phi(s') - \bar\phi(s_0)`. With ``relative_subgoals=False`` the top level proposes :math:`z^*`
+  itself (a box :math:`[-b, b]^d` that must then cover the latent range).
+* **phi moves, so level 0's rewards are recomputed.** A stored level-0 transition keeps its target
+  :math:`z^*` (in the coordinates of the phi of its time); on every sampled batch its reward and ``terminated``
+  are recomputed with the *current* :math:`\bar\phi(s')` (a batch hook; ``l0_stale_reward_share`` logs how many
+  changed). This is why stability matters: where phi stays put, old targets keep their meaning.
+* **Learning phi** (every ``regularisation.interval`` episodes, the first after ``first_update``): the slowness
+  loss on triplets from the stored trajectories, prioritised by each state's last loss, plus the stability
+  term on the ``stable_k`` best-ranked states (:meth:`hrl_edu.regularisation.Representation.update`).
+  Ranking (``ranking``): ``loss`` (HESS: lowest triplet loss = best fitted) or ``critic`` (RCHAC: highest
+  :math:`Q_{top}(s, g, \pi_{top}(s, g))`, the states the top level already values).
+* **Active subgoal choice** (HESS, ``active=True``): when the top level explores, with probability
+  :math:`p_{active}` (:func:`~hrl_edu.regularisation.active_probability` of the recent training success) its
+  subgoal is chosen by novelty + potential among stored states instead of by its actor
+  (:func:`~hrl_edu.regularisation.choose_subgoal`), in raw latent units as HESS has them.
+
+Pseudocode, one training episode::
+
+    HAC episode, with project_to_subgoal := phi_bar and level-0 goals phi_bar(s0) + Delta
+    store every primitive state (with its episode id and task goal); count its latent cell (novelty)
+    after each top-level attempt: potential[cell(phi(s0))] += |phi(s_end) - z*|
+    HAC updates; level-0 batches: r, terminated <- reward(phi_bar(s'), z*)   (then curiosity for rchac)
+    if due(episode): rank <- triplet loss (hac-reg) or -Q_top (rchac); Representation.update(store, rank)
+
+CRITICAL traps
+--------------
+* HESS's latent values are tens of units across (the margin sets the scale, not the arena); fed raw into
+  HAC's un-normalised DDPG networks they saturate them. HAC works in :math:`\bar\phi = \phi/\kappa`
+  (``latent_scale``, 10 by default); novelty cells, the radius and the push of the active choice stay in raw
+  units, as HESS has them.
+* Before the first update phi is a random network: level 0 chases targets in a space that means little. The
+  first update comes after ``first_update`` episodes, with HAC's ``learning_starts_episodes`` by default.
+* A checkpoint must carry phi: an agent loaded without it would read its subgoals in another space.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+from hrl_edu import curiosity as _curiosity
+from hrl_edu import hac as _hac
+from hrl_edu import regularisation as reg
+from hrl_edu import train as _train
+from hrl_edu.envs.base import success_reward
+
+RANKINGS = ("loss", "critic")
+
+
+@dataclass
+class HACRegConfig:
+    """How HAC uses the learned representation (the representation itself: :class:`~hrl_edu.regularisation.RegularisationConfig`)."""
+
+    relative_subgoals: bool = True
+    """The top level proposes offsets Delta from phi(s) (HESS) instead of absolute latent points."""
+    subgoal_bound: float = 1.0
+    """b: the top level's actions lie in [-b, b] per latent dimension (in phi / latent_scale units)."""
+    threshold: float = 0.1
+    """epsilon: level 0 reached its target when every |phi_bar(s') - z*|_k < epsilon."""
+    latent_scale: float = 10.0
+    """kappa: HAC sees phi(s) / kappa (HESS-sized latent values saturate HAC's networks, see the trap)."""
+    store_size: int = 200_000
+    """Primitive states kept for learning phi (a ring; oldest dropped first)."""
+    ranking: str = "loss"
+    """Which states the stability term anchors: ``loss`` (HESS: best fitted) or ``critic`` (RCHAC: highest Q_top)."""
+    recompute_rewards: bool = True
+    """Recompute level 0's sampled rewards with the current phi (off: the rewards of the phi of their time)."""
+    active: bool = True
+    """HESS's active subgoal choice (novelty + potential) when the top level explores."""
+    candidates: int = 500
+    """Stored states drawn as candidates for an active choice."""
+    radius: float = 20.0
+    """Active choice: candidates within this raw-latent distance of phi(s) (HESS: 20)."""
+    potential_weight: float = 10.0
+    """Active choice: score = novelty + weight * potential, both scaled to [0, 1] over the candidates."""
+    push: float = 5.0
+    """Active choice: the chosen point is pushed this far (raw latent) beyond the candidate (HESS: 5)."""
+    success_window: int = 10
+    """Training episodes in the success rate that sets p_active."""
+
+    def __post_init__(self):
+        if self.ranking not in RANKINGS:
+            raise ValueError(f"ranking {self.ranking!r} unknown; allowed: {', '.join(RANKINGS)}")
+        for name in ("subgoal_bound", "threshold", "latent_scale"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be > 0; got {getattr(self, name)!r}")
+        if self.threshold >= self.subgoal_bound:
+            raise ValueError(f"threshold={self.threshold} must be below subgoal_bound={self.subgoal_bound}: "
+                             "otherwise every subgoal counts as reached at once")
+        for name in ("store_size", "candidates", "success_window"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} must be >= 1; got {getattr(self, name)!r}")
+
+
+class HACReg(_hac.HAC):
+    """HAC whose subgoal space is learned (see the module docstring)."""
+
+    def __init__(self, env: gym.Env, config: _hac.HACConfig, learner_config, reg_config: reg.RegularisationConfig,
+                 hr_config: HACRegConfig, seed: int = 0):
+        if config.levels < 2:
+            raise ValueError(f"hac-reg needs levels >= 2 (a level above 0 proposes subgoals); got levels={config.levels}")
+        self.hr = hr_config
+        obs_dim = env.observation_space["observation"].shape[0]
+        goal_dim = env.observation_space["desired_goal"].shape[0]
+        self.rep = reg.Representation(obs_dim, reg_config, seed=seed + 2000)
+        self._store_s = np.zeros((hr_config.store_size, obs_dim), np.float32)
+        self._store_g = np.zeros((hr_config.store_size, goal_dim), np.float32)
+        self._store_ep = np.zeros(hr_config.store_size, np.int64)
+        self._store_p = np.ones(hr_config.store_size)
+        self._store_n = self._store_pos = 0
+        self.novelty = reg.LatentCounts(reg_config.cell)
+        self.potential = reg.LatentPotential(reg_config.cell)
+        self._recent = deque(maxlen=hr_config.success_window)
+        self.reg_stats: dict[str, float] = {}
+        super().__init__(env, config, learner_config, seed=seed)
+        self.batch_hooks.append(self._recompute_hook)
+        self.act_rng = np.random.default_rng([seed, 2001])  # active choices: their own stream
+        self._attempt_goal = None
+
+    # ------------------------------------------------------------------ the learned subgoal space
+    def _subgoal_space(self, u):
+        d, b = self.rep.config.latent_dim, self.hr.subgoal_bound
+        return (np.full(d, -b, np.float32), np.full(d, b, np.float32), np.full(d, self.hr.threshold), self.phi_bar)
+
+    def phi_bar(self, states) -> np.ndarray:
+        """What HAC sees: phi(s) / latent_scale, for one state (S,) or a batch (B, S)."""
+        z = self.rep(np.atleast_2d(states)) / self.hr.latent_scale
+        return z[0] if np.ndim(states) == 1 else z
+
+    def _lower_goal(self, level, action, start):
+        if not self.hr.relative_subgoals:
+            return action
+        return (start + action).astype(np.float32)
+
+    def _achieved_action(self, level, start):
+        if level == self.config.levels - 1 and self._attempt_goal is not None:  # the potential: how close the attempt got
+            z0_raw = start * self.hr.latent_scale
+            miss = float(np.linalg.norm((self._sub - self._attempt_goal) * self.hr.latent_scale))
+            self.potential.add(z0_raw, miss)
+        return self._sub - start if self.hr.relative_subgoals else self._sub
+
+    def _propose(self, lvl, goal, explore):
+        action = lvl.learner.act(self._state, goal, explore)
+        top = self.config.levels - 1
+        if (lvl.index == top and explore and self.hr.active and self.rep.updates > 0 and self._store_n > 0
+                and self.act_rng.random() < self.p_active()):
+            chosen = self._active_choice()
+            if chosen is not None:
+                action = np.clip(chosen, self.sub_low, self.sub_high).astype(np.float32)  # an action of the box
+                self.reg_stats["active_choices"] = self.reg_stats.get("active_choices", 0) + 1
+        if lvl.index == top:
+            start = self._sub
+            self._attempt_goal = (start + action) if self.hr.relative_subgoals else action
+        return action
+
+    def p_active(self) -> float:
+        """HESS's probability of an active choice, from the recent training success rate."""
+        return reg.active_probability(float(np.mean(self._recent)) if self._recent else 0.0)
+
+    def _active_choice(self) -> np.ndarray | None:
+        idx = self.act_rng.integers(0, self._store_n, min(self.hr.candidates, self._store_n))
+        cand = self.rep(self._store_s[idx])
+        nov = self.novelty.count(cand)
+        pot = self.potential.value(cand)
+        scale = lambda x: x / x.max() if x.max() > 0 else x  # noqa: E731 - both terms in [0, 1]
+        z_now = self._sub * self.hr.latent_scale
+        z = reg.choose_subgoal(z_now, cand, scale(nov), scale(pot), self.hr.radius, self.hr.potential_weight,
+                               self.hr.push)
+        if z is None:
+            return None
+        z = z / self.hr.latent_scale
+        return z - self._sub if self.hr.relative_subgoals else z
+
+    # ------------------------------------------------------------------ the state store
+    def _step_env(self, action):
+        super()._step_env(action)
+        if self._training:
+            p = self._store_pos
+            self._store_s[p] = self._state
+            self._store_g[p] = self._goals[-1]
+            self._store_ep[p] = self.train_episodes  # the episode being played (counted at its end)
+            self._store_p[p] = 1.0  # a new state: top priority until phi has seen it
+            self._store_pos = (p + 1) % self.hr.store_size
+            self._store_n = min(self._store_n + 1, self.hr.store_size)
+
+    def _stored(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The stored (states, task goals, episode ids, priorities) in time order."""
+        n, pos = self._store_n, self._store_pos
+        order = np.arange(n) if n < self.hr.store_size else (np.arange(n) + pos) % n
+        return self._store_s[order], self._store_g[order], self._store_ep[order], order
+
+    # ------------------------------------------------------------------ the episode
+    def run_episode(self, env, train, seed=None, on_step=None, *, update=True):
+        self._attempt_goal = None
+        first = self._store_pos
+        stats = super().run_episode(env, train, seed=seed, on_step=on_step, update=update)
+        if not train:
+            return stats
+        n_new = stats["steps"]
+        rows = (first + np.arange(n_new)) % self.hr.store_size
+        self.novelty.add(self.rep(self._store_s[rows]))
+        self._recent.append(stats["is_success"])
+        if self.rep.due(self.train_episodes):
+            stats.update(self.update_representation())
+        stats["p_active"] = self.p_active()
+        stats.update(self.reg_stats)
+        self.reg_stats = {}
+        return stats
+
+    def update_representation(self) -> dict[str, float]:
+        """One round of phi learning on the stored states (slowness + stability, prioritised)."""
+        states, goals, eps, order = self._stored()
+        rank = None
+        if self.hr.ranking == "critic":
+            rank = -self.top_values(states, goals)  # highest value = best fitted
+        out = self.rep.update(states, eps, self._store_p[order], rank=rank)
+        self._store_p[order] = out["priorities"]
+        result = {"phi_slowness_loss": float(np.mean(out["slowness_loss"][-50:])), "phi_updates": self.rep.updates}
+        if out["stability_loss"]:
+            result["phi_stability_loss"] = float(np.mean(out["stability_loss"][-50:]))
+        return result
+
+    def top_values(self, states, goals) -> np.ndarray:
+        """Q_top(s, g, pi_top(s, g)) for arrays of states and task goals (the critic's evaluation)."""
+        learner = self.levels[-1].learner
+        out = []
+        with torch.no_grad():
+            for i in range(0, len(states), 8192):
+                s, g = torch.as_tensor(states[i:i + 8192]), torch.as_tensor(goals[i:i + 8192])
+                a = learner.actor(s, g)
+                a = a[0] if isinstance(a, tuple) else a
+                q = learner.critic(s, g, a)
+                q = q[0] if isinstance(q, tuple) else q
+                out.append(q.reshape(-1).numpy())
+        return np.concatenate(out) if out else np.zeros(0)
+
+    def _recompute_hook(self, level: int, batch: dict) -> dict | None:
+        """Level 0: reward and terminated from the current phi (penalties live above level 0)."""
+        if level != 0 or not self.hr.recompute_rewards:
+            return None
+        achieved = self.phi_bar(batch["next_obs"])
+        r = success_reward(achieved, batch["goal"], self.sub_threshold)
+        stale = float(np.mean(r != batch["reward"]))
+        batch["reward"] = r
+        batch["terminated"] = (r == 0.0).astype(np.float32)
+        return {"stale_reward_share": stale}
+
+    def _markers(self):
+        return []  # level 0's goals are latent points: nothing to draw in the arena
+
+    # ------------------------------------------------------------------ checkpoints
+    def state_dict(self) -> dict:
+        return {**super().state_dict(), "representation": self.rep.state_dict()}
+
+    def load_state_dict(self, state: dict) -> None:
+        if "representation" not in state:
+            raise ValueError("this checkpoint has no subgoal representation phi: it was saved by plain HAC/CHAC, "
+                             "not hac-reg or rchac")
+        super().load_state_dict(state)
+        self.rep.load_state_dict(state["representation"])
+
+    def resume_state(self) -> dict:
+        states, goals, eps, order = self._stored()
+        return {**super().resume_state(), "store": {"s": states, "g": goals, "ep": eps, "p": self._store_p[order]},
+                "novelty": dict(self.novelty.counts), "potential": dict(self.potential.total),
+                "recent": list(self._recent), "act_rng": self.act_rng.bit_generator.state}
+
+    def load_resume_state(self, state: dict) -> None:
+        super().load_resume_state(state)
+        st = state["store"]
+        n = len(st["s"])
+        self._store_s[:n], self._store_g[:n], self._store_ep[:n], self._store_p[:n] = st["s"], st["g"], st["ep"], st["p"]
+        self._store_n, self._store_pos = n, n % self.hr.store_size
+        self.novelty.counts.clear()
+        self.novelty.counts.update(state["novelty"])
+        self.potential.total.clear()
+        self.potential.total.update(state["potential"])
+        self._recent.clear()
+        self._recent.extend(state["recent"])
+        self.act_rng.bit_generator.state = state["act_rng"]
+
+
+class RCHAC(HACReg):
+    """HAC + learned subgoal space + CHAC's per-level curiosity (the RCHAC report's combination)."""
+
+    def __init__(self, env, config, learner_config, reg_config, hr_config, curiosity_config, seed: int = 0):
+        super().__init__(env, config, learner_config, reg_config, hr_config, seed=seed)
+        self.curiosity_config = curiosity_config
+        # attached after the reward recomputation: curiosity mixes with the reward of the current phi
+        self.curiosity = _curiosity.attach(self, curiosity_config, seed)
+
+    def state_dict(self) -> dict:
+        return {**super().state_dict(), "curiosity": [c.state_dict() for c in self.curiosity]}
+
+    def load_state_dict(self, state: dict) -> None:
+        if "curiosity" not in state:
+            raise ValueError("this checkpoint has no forward models: it was saved by hac-reg, not rchac")
+        super().load_state_dict(state)
+        for c, s in zip(self.curiosity, state["curiosity"], strict=True):
+            c.load_state_dict(s)
+
+
+# ------------------------------------------------------------------------------- registration
+
+def _register() -> None:
+    base = _train.ALGORITHMS["hac"]
+
+    def defaults_reg(env, preset):
+        return {**base.defaults(env, preset), "regularisation": reg.RegularisationConfig(), "hac_reg": HACRegConfig()}
+
+    def defaults_rchac(env, preset):
+        return {**defaults_reg(env, preset), "hac_reg": HACRegConfig(ranking="critic"),
+                "curiosity": _curiosity.CuriosityConfig()}
+
+    def build_reg(env, s, seed):
+        cfg = s["hac"]
+        return HACReg(env, cfg, s[cfg.learner], s["regularisation"], s["hac_reg"], seed=seed)
+
+    def build_rchac(env, s, seed):
+        cfg = s["hac"]
+        return RCHAC(env, cfg, s[cfg.learner], s["regularisation"], s["hac_reg"], s["curiosity"], seed=seed)
+
+    common = {"default_steps": base.default_steps, "train_defaults": base.train_defaults}
+    _train.register("hac-reg", _train.AlgoSpec(defaults_reg, build_reg, doc="HAC in a learned, stable subgoal "
+                                               "space (HESS's representation, Li et al. 2022)", **common))
+    _train.register("rchac", _train.AlgoSpec(defaults_rchac, build_rchac, doc="RCHAC: HAC + HESS's representation "
+                                             "+ CHAC's curiosity, anchored states ranked by the critic", **common))
+
+
+_register()
+
+__all__ = ["HACReg", "HACRegConfig", "RCHAC", "RANKINGS"]

@@ -80,3 +80,15 @@ def test_bad_config():
         CuriosityConfig(eta=1.5)
     with pytest.raises(ValueError, match="apply_to"):
         CuriosityConfig(apply_to="some")
+
+
+def test_constant_signal_is_the_rescaling_without_surprise():
+    cfg = CuriosityConfig(eta=0.5, hidden=(16,), signal="constant")
+    cur = Curiosity(4, 2, cfg, seed=0)
+    b = _batch(np.random.default_rng(1))
+    before = [p.detach().clone() for p in cur.model.parameters()]
+    mixed, info = cur.reward(b)
+    np.testing.assert_allclose(mixed, 0.5 * b["reward"] - 0.5)  # eta r_e + (1 - eta)(-1)
+    assert cur.train_step(b) == 0.0
+    assert all((p == q).all() for p, q in zip(before, cur.model.parameters(), strict=True))  # nothing learned
+    assert info["curiosity_mean"] == -1.0

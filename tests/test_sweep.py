@@ -297,6 +297,24 @@ def test_bootstrap_ci():
         report.bootstrap_ci(v, level=95)
 
 
+def test_bootstrap_diff_ci():
+    a, b = [0.5, 0.6, 0.7], [0.1, 0.2, 0.3]
+    lo, hi = report.bootstrap_diff_ci(a, b, seed=0)
+    assert 0.2 <= lo < 0.4 < hi <= 0.6  # the difference of means is 0.4; the interval stays within the extremes
+    assert report.bootstrap_diff_ci(a, b, seed=5) == report.bootstrap_diff_ci(a, b, seed=5)
+    lo, hi = report.bootstrap_diff_ci(a, a)
+    assert lo < 0 < hi
+    x = np.random.default_rng(0).normal(1.0, 1.0, 300)
+    y = np.random.default_rng(1).normal(0.0, 1.0, 300)  # large n: close to the normal interval
+    lo, hi = report.bootstrap_diff_ci(x, y, n_boot=5000)
+    half = 1.96 * np.sqrt(x.var(ddof=1) / 300 + y.var(ddof=1) / 300)
+    d = x.mean() - y.mean()
+    assert abs(lo - (d - half)) < 0.15 * half and abs(hi - (d + half)) < 0.15 * half
+    assert math.isnan(report.bootstrap_diff_ci([1.0], b)[0])
+    with pytest.raises(ValueError, match="level"):
+        report.bootstrap_diff_ci(a, b, level=2)
+
+
 def test_steps_to_threshold():
     xs = [100, 200, 300, 400]
     assert report.steps_to_threshold(xs, [0.1, 0.95, 0.5, 1.0], 0.9) == 200  # the first crossing

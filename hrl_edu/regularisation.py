@@ -286,6 +286,8 @@ class Representation:
         else:
             self.phi_old = copy.deepcopy(self.phi).requires_grad_(False)
             self.phi_old.load_state_dict(s["phi_old"])
-        self.opt.load_state_dict(s["opt"])
+        # a copy: torch's Optimizer.load_state_dict keeps the given moment tensors, so loading another live
+        # Representation's state_dict would otherwise make both optimisers update the same Adam buffers
+        self.opt.load_state_dict(copy.deepcopy(s["opt"]))
         self.rng.bit_generator.state = s["rng"]
         self.updates = int(s["updates"])

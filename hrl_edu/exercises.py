@@ -85,3 +85,23 @@ def check_final_strategy(fn) -> bool:
     )
     print("correct: the last slot of each transition's own episode, modulo the capacity")
     return True
+
+
+def check_superiority(fn) -> bool:
+    """Exercise 07: ``fn(a, b)`` = share of pairs (one seed of a, one of b) where a's value beats b's, ties 1/2."""
+    cases = [
+        ([0.5, 0.6, 0.7], [0.1, 0.2, 0.3], 1.0),  # every a above every b
+        ([0.1, 0.2], [0.5, 0.6], 0.0),
+        ([0.3, 0.3], [0.3, 0.3], 0.5),  # ties count half
+        ([0.2, 0.8], [0.5], 0.5),
+        ([0.1, 0.4, 0.9], [0.4, 0.5], 2.5 / 6),
+    ]
+    for a, b, want in cases:
+        ok, got = _attempt(fn, np.array(a), np.array(b))
+        if not ok:
+            return False
+        assert abs(float(got) - want) < 1e-9, (
+            f"a={a}, b={b}: expected {want:.3f}, got {float(got):.3f} (compare every a with every b; a tie counts 1/2)"
+        )
+    print("correct: the probability that a random seed of a beats a random seed of b")
+    return True

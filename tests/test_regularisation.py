@@ -97,3 +97,22 @@ def test_bad_config():
     rep = Representation(2, RegularisationConfig(c=50))
     with pytest.raises(ValueError, match="longer than c=50"):
         rep.update(np.zeros((10, 2)), np.zeros(10))
+
+
+def test_state_dict_round_trip_copies_and_does_not_share_optimiser_buffers():
+    rng = np.random.default_rng(0)
+    states = np.cumsum(rng.normal(0, 0.3, (120, 2)), 0).astype(np.float32)
+    ids = np.repeat(np.arange(4), 30)
+    cfg = RegularisationConfig(c=5, steps_per_update=20, batch_size=16, hidden=(16,))
+    a = Representation(2, cfg, seed=0)
+    a.update(states, ids)
+    a.update(states, ids)  # phi_old exists now
+    b = Representation(2, cfg, seed=1)
+    b.load_state_dict(a.state_dict())
+    np.testing.assert_array_equal(a(states), b(states))
+    np.testing.assert_array_equal(a.phi_old(torch.as_tensor(states)).detach(), b.phi_old(torch.as_tensor(states)).detach())
+    assert b.updates == a.updates == 2
+    moments = lambda r: [v.clone() for s in r.opt.state.values() for v in s.values() if torch.is_tensor(v)]  # noqa: E731
+    before = moments(a)
+    b.update(states, ids)  # training the copy must leave the original's Adam moments alone
+    assert all(torch.equal(x, y) for x, y in zip(before, moments(a), strict=True))

@@ -10,7 +10,7 @@ Four variants on the same tasks, budgets and seeds, plus a control and the repor
 ``chac-const``   control: CHAC with r_c = -1 always (``curiosity.signal=constant``): the rescaling
                  eta r_e - (1 - eta) without any surprise (PointFourRooms only)
 ``rchac-eta*``   ablation: RCHAC with eta 0.25 / 0.75 (the main runs give 0.5), PointFourRooms
-``rchac-H*``     ablation: RCHAC with time scales 10 / 27 / 50 at both levels, CausalDependency
+``rchac-H*``     ablation: RCHAC with time scales 10 / 50 at both levels, CausalDependency
 ===============  =====================================================================================
 
 Per run: greedy success of ``eval_episodes`` fixed goals every ``eval_every`` env steps; the area under that
@@ -62,12 +62,13 @@ VARIANTS = {"hac": ("hac", {}), "chac": ("chac", {}), "hac-reg": ("hac-reg", {})
 CONTROL = {"chac-const": ("chac", {"curiosity.signal": "constant"})}
 ABLATIONS = {
     "Point": {f"rchac-eta{e}": ("rchac", {"eta": e}) for e in ("0.25", "0.75")},
-    "Causal": {f"rchac-H{h}": ("rchac", {"time_scales": f"{h},{h}"}) for h in (10, 27, 50)},
+    # the report's 10 vs 50 (its claim: 50 better); 27 left out to fit one session on 2 cores
+    "Causal": {f"rchac-H{h}": ("rchac", {"time_scales": f"{h},{h}"}) for h in (10, 50)},
 }
 #: config sections beyond HAC's, per algorithm (a shared override for another section is dropped)
 SECTIONS = {"chac": ("curiosity",), "hac-reg": ("regularisation", "hac_reg"),
             "rchac": ("regularisation", "hac_reg", "curiosity")}
-KEEP_CHECKPOINTS = {("Point", v) for v in VARIANTS}  # seed 0 only: tutorial 07 re-evaluates them
+KEEP_CHECKPOINTS = {("Point", v) for v in ("hac", "hac-reg", "rchac")}  # seed 0 only: tutorial 07 re-evaluates them
 PARTS = ("main", "control", "ablation")
 
 
@@ -228,6 +229,29 @@ def plot(root: Path, results: list[dict]) -> list[Path]:
     return made
 
 
+def write_readme(root: Path, summary: list[dict], diffs: list[dict], meta: dict) -> None:
+    """data/rchac/README.md: what ran and the tables, generated from the results (no number typed by hand)."""
+    lines = ["# RCHAC experiment: results", "",
+             f"Made by `{meta['command']}` at commit `{meta['commit']}` on {meta['date']} "
+             f"({meta['runs_finished']} of {meta['runs_planned']} planned runs finished). "
+             "Regenerate with `python benchmarks/rchac_experiment.py`; read it in `tutorials/07_rchac_research_question.ipynb`.",
+             "", "Tasks (env, env steps, eval every, shared overrides):", ""]
+    lines += [f"- {k}: `{v[0]}`, {v[1]} steps, eval every {v[2]}, `{v[3]}`" for k, v in meta["tasks"].items()]
+    lines += ["", "AUC = mean greedy success over the evaluations (20 fixed goals each); final = the last evaluation.", "",
+              "| part | task | variant | n | AUC per seed | AUC mean ± std | final mean ± std | wall s (mean) |",
+              "|---|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['part']} | {r['task']} | {r['variant']} | {r['n']} | {r['auc_per_seed']} | "
+              f"{r['auc_mean']:.2f} ± {r['auc_std']:.2f} | {r['final_success_mean']:.2f} ± {r['final_success_std']:.2f} | "
+              f"{r['wall_s_mean']:.0f} |" for r in summary]
+    lines += ["", "Differences of mean AUC with a 95% seed-bootstrap interval (optimistic with 3 seeds):", "",
+              "| task | a - b | difference | interval |", "|---|---|---|---|"]
+    lines += [f"| {d['task']} | {d['a']} - {d['b']} | {d['auc_diff']:+.2f} | [{d['ci_low']:+.2f}, {d['ci_high']:+.2f}] |"
+              for d in diffs]
+    lines += ["", "Run directories in `runs/` keep config.json (every config field, the command, the commit) and "
+              "metrics.csv; checkpoint.pt only for seed 0 of the Point variants that tutorial 07 re-evaluates.", ""]
+    (root / "README.md").write_text("\n".join(lines))
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--out", default=str(ROOT / "data" / "rchac"))
@@ -280,6 +304,7 @@ def main(argv=None) -> int:
             "wall_s_this_call": round(time.perf_counter() - start, 1), "runs_finished": len(results),
             "runs_planned": len(all_jobs)}
     (root / "meta.json").write_text(json.dumps(meta, indent=2))
+    write_readme(root, summary, diffs, meta)
     for row in diffs:
         print(f"{row['task']:7s} {row['a']:>10s} - {row['b']:<10s} AUC {row['auc_diff']:+.2f} "
               f"[{row['ci_low']:+.2f}, {row['ci_high']:+.2f}]")

@@ -163,3 +163,20 @@ def test_bad_input():
         rchac.HACRegConfig(latent_scale=0)
     with pytest.raises(ValueError, match="signal"):
         CuriosityConfig(signal="noise")
+
+
+@pytest.mark.slow
+def test_rchac_trains_end_to_end_on_the_point_mass(tmp_path):
+    """Seeded: 30k steps of RCHAC (the experiment's Point setting), no NaN anywhere, and level 0 gets better at
+    reaching the top level's latent subgoals than it was at the start."""
+    out = train.train("rchac", "PointFourRooms-v0", steps=30_000, seed=0, out=tmp_path / "r", progress=False,
+                      overrides={"regularisation.interval": "20", "eval_every": "5000", "eval_episodes": "10"})
+    rows = train.read_metrics(out)
+    for row in rows:
+        bad = [k for k, v in row.items() if isinstance(v, float) and np.isinf(v)]
+        assert not bad, f"infinite values in {bad}"
+        for k in ("l0_critic_loss", "l1_critic_loss", "l0_fw_loss", "l1_fw_loss", "l0_curiosity_mean"):
+            assert k not in row or np.isfinite(row[k]), f"{k} is NaN at {row['env_steps']} steps"
+    assert train.load_run(out).agent.rep.updates == 3  # phi learned after episodes 10, 30 and 50
+    first, late = rows[0]["l1_subgoal_success"], max(r["l1_subgoal_success"] for r in rows[-2:])
+    assert late > first + 0.05, f"level-0 subgoal success {first:.2f} at the start, {late:.2f} at the end"

@@ -1,0 +1,53 @@
+"""HAC's `tuned` preset (issue 5's learnability runs): its values, and the shipped runs that used it."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from hrl_edu import train as train_mod
+
+DATA = Path(__file__).resolve().parent.parent / "data"
+MANIFEST = json.loads((DATA / "manifest.json").read_text())["entries"]
+LEARN = [e for e in MANIFEST if e["name"].startswith("learn_")]
+
+
+def _spec():
+    train_mod._load_plugins()
+    return train_mod.ALGORITHMS["hac"]
+
+
+@pytest.mark.parametrize(
+    "task, scales, updates, noise",
+    [("UR5Reacher-v0", (25, 25), 300, (0.1, 0.1)), ("CausalDependency-v0", (10, 5), 20, (0.2, 0.2)),
+     ("AntReacher-v0", (20, 25), 100, (0.2, 0.2))],
+)
+def test_tuned_preset_values(task, scales, updates, noise):
+    env = train_mod.make_env(task)
+    s = _spec().defaults(env, "tuned")
+    h = s["hac"]
+    assert (h.levels, h.time_scales, h.updates_per_episode, h.batch_size) == (2, scales, updates, 256)
+    assert (h.atomic_noise, h.subgoal_noise) == noise
+    assert s["ddpg"].use_target_networks  # kept from hrl-edu's default, unlike levy / chac
+    env.close()
+
+
+def test_learn_entries_are_shipped():
+    assert {e["name"] for e in LEARN} == {"learn_ur5", "learn_causal", "learn_ant"}
+
+
+@pytest.mark.parametrize("entry", LEARN, ids=lambda e: e["name"])
+def test_shipped_runs_used_the_tuned_preset(entry):
+    """Each run's config.json holds exactly what `--preset tuned` gives today (plus only train-loop --set fields)."""
+    spec = _spec()
+    assert entry["preset"] == "tuned"
+    for rel, command in zip(entry["runs"], entry["commands"], strict=True):
+        data = json.loads((DATA / rel / "config.json").read_text())
+        assert data["preset"] == "tuned" and "--preset tuned" in command
+        env = train_mod.make_env(data["train"]["env_id"])
+        want = json.loads(json.dumps(train_mod._sections_to_json(spec.defaults(env, "tuned"))))  # tuples -> lists
+        env.close()
+        assert data["sections"] == want, f"{rel}: config differs from the tuned preset"
+        assert data["train"]["total_steps"] == entry["env_steps"]

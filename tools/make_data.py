@@ -47,8 +47,9 @@ ENTRIES = {
     # ~4x HAC's time per env step: 2 seeds (not 3) so the set fits its time budget at the same env-step budget
     "sac-her_FourRooms": ("sac-her", "PointFourRooms-v0", FOURROOMS_STEPS, (0, 1), {"hidden": "64,64", **FOURROOMS}),
     # issue 5's evidence of learnability: 2-level HAC with `--preset tuned` on three seed-paper tasks (tutorial 04).
-    # Budgets sized so the four runs fit ~35 minutes one after the other on one core (UR5 ~240 env steps/s,
-    # Ant ~360 with these settings).
+    # Budgets sized so the four runs fit ~40 minutes one after the other on one core; measured (evaluations
+    # included, another training on the second core): UR5 ~185 env steps/s (~540 s a seed), Causal ~210 (474 s),
+    # Ant ~270 (666 s).
     "learn_ur5": ("hac", "UR5Reacher-v0", 100_000, (0, 1), LEARN),
     "learn_causal": ("hac", "CausalDependency-v0", 100_000, (0,), LEARN),
     "learn_ant": ("hac", "AntReacher-v0", 180_000, (0,), LEARN),

@@ -3,10 +3,9 @@
 :meth:`hrl_edu.hac.HAC.run_episode` reports an episode's success and the share of subgoals reached;
 to tell *why* a task is not learned we also need where each subgoal was, where level 0 started and
 ended its attempt, and what the env did meanwhile (was the causal button pressed?). :func:`greedy_trace`
-replays HAC's greedy evaluation (no noise, no subgoal tests, the top level proposing until the env's
-time limit, as ``eval_until_timeout``) written out for two levels, and records every attempt. It makes
-the same calls in the same order as ``run_episode(train=False)``, so on the same reset seed it plays the
-same episode (``tests/test_trace.py`` checks steps, success and subgoal hits against it).
+records every attempt of HAC's own greedy evaluation for two levels, listening at the agent's seams, so
+it is exactly the episode ``run_episode(train=False)`` plays (``tests/test_trace.py`` checks steps,
+success and subgoal hits against it).
 
     from hrl_edu import train, trace
     run = train.load_run("data/runs/learn_ant_s0")
@@ -34,54 +33,56 @@ __all__ = ["greedy_trace", "summarise"]
 
 def greedy_trace(agent, env: gym.Env, seed: int | None = None,
                  probes: dict[str, Callable[[gym.Env], object]] | None = None) -> dict:
-    """Play one greedy episode of a 2-level :class:`hrl_edu.hac.HAC` ``agent`` on ``env`` and record each subgoal."""
+    """Play one greedy episode of a 2-level :class:`hrl_edu.hac.HAC` ``agent`` on ``env`` and record each subgoal.
+
+    The episode is HAC's own ``run_episode(train=False)``: the recorder only listens, through the agent's two
+    seams (``_lower_goal``, called when the top level hands level 0 a subgoal, and ``_step_env``, every
+    primitive step), wrapped on this instance for the one episode and restored after.
+    """
     cfg = agent.config
     if cfg.levels != 2:
         raise ValueError(f"greedy_trace follows 2-level HAC only; this agent has {cfg.levels} levels")
-    low, top = agent.levels
+    low = agent.levels[0]
     probes = dict(probes or {})
-    obs, _ = env.reset(seed=seed)
-    goal = np.asarray(obs["desired_goal"])
-    state = obs["observation"]
-    limited = getattr(env.spec, "max_episode_steps", None) is not None
-    top_unbounded = cfg.eval_until_timeout and limited
-    steps, done, goal_reached, info = 0, False, False, {}
-    attempts: list[dict] = []
     seen = {name: [] for name in probes}
-    n_top = 0
-    while True:
-        subgoal = top.learner.act(state, goal, False)  # the top level proposes (greedy)
-        start = np.asarray(agent.project(state), np.float64).copy()
-        first, used, reached = steps, 0, False
-        while True:  # level 0 pursues the subgoal for at most H_0 actions
-            action = low.learner.act(state, subgoal, False)
-            obs, _, terminated, truncated, info = env.step(action.astype(agent.action_dtype, copy=False))
-            steps += 1
-            used += 1
-            state = obs["observation"]
-            for name, probe in probes.items():
-                seen[name].append(probe(env))
-            goal_reached = agent.top_reward(obs["achieved_goal"], goal, None) == 0.0
-            reached = low.reward_fn(agent.project(state), subgoal) == 0.0
-            done = bool(terminated or truncated)
-            if done or used >= low.H or reached or goal_reached:
-                break
-        n_top += 1
-        attempts.append({
-            "subgoal": np.asarray(subgoal, np.float64).copy(),
-            "start": start,
-            "end": np.asarray(agent.project(state), np.float64).copy(),
-            "steps": used,
-            "reached": bool(reached),
-            "first_step": first,
-        })
-        if done or goal_reached or (n_top >= top.H and not top_unbounded):
-            break
+    attempts: list[dict] = []
+    counter = {"steps": 0}
+    lower_goal, step_env = agent._lower_goal, agent._step_env
+
+    def close_attempt():
+        if attempts and "end" not in attempts[-1]:
+            a = attempts[-1]
+            a["end"] = np.asarray(agent._sub, np.float64).copy()
+            a["steps"] = counter["steps"] - a["first_step"]
+            a["reached"] = bool(low.reward_fn(agent._sub, a["goal_for_level0"]) == 0.0)
+            del a["goal_for_level0"]
+
+    def on_lower_goal(level, action, start):
+        close_attempt()
+        goal = lower_goal(level, action, start)
+        attempts.append({"subgoal": np.asarray(action, np.float64).copy(),
+                         "start": np.asarray(start, np.float64).copy(), "first_step": counter["steps"],
+                         "goal_for_level0": np.asarray(goal).copy()})
+        return goal
+
+    def on_step(action):
+        step_env(action)
+        counter["steps"] += 1
+        for name, probe in probes.items():
+            seen[name].append(probe(env))
+
+    agent._lower_goal, agent._step_env = on_lower_goal, on_step
+    try:
+        stats = agent.run_episode(env, train=False, seed=seed)
+        close_attempt()
+    finally:
+        del agent._lower_goal, agent._step_env  # back to the class's methods
+    obs_goal = np.asarray(agent._goals[-1], np.float64).copy()
     hits = sum(a["reached"] for a in attempts)
     return {
-        "goal": goal.astype(np.float64).copy(),
-        "steps": steps,
-        "is_success": float(info.get("is_success", 0.0)),
+        "goal": obs_goal,
+        "steps": stats["steps"],
+        "is_success": stats["is_success"],
         "hit_rate": hits / len(attempts),
         "attempts": attempts,
         **seen,

@@ -224,6 +224,7 @@ class HACReg(_hac.HAC):
             return stats
         n_new = stats["steps"]
         rows = (first + np.arange(n_new)) % self.hr.store_size
+        # counted with the phi of their time, as HESS's counts are; phi's stability keeps old cells meaningful
         self.novelty.add(self.rep(self._store_s[rows]))
         self._recent.append(stats["is_success"])
         if self.rep.due(self.train_episodes):

@@ -45,17 +45,24 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 
+def tuned(task: str) -> dict[str, str]:
+    """HAC's ``--preset tuned`` values for ``task`` (hrl_edu.hac), as the ``--set`` pairs every variant shares."""
+    from hrl_edu import hac
+
+    values = {**hac.PRESETS["tuned"]["hac"], **hac.TASK_PRESETS[task]["tuned"]}
+    values.pop("levels")  # 2, HAC's default
+    fmt = {"time_scales": lambda v: ",".join(map(str, v))}
+    return {("hac.batch_size" if k == "batch_size" else k): fmt.get(k, str)(v) for k, v in values.items()}
+
+
 #: task -> (env id, env steps, eval_every, overrides shared by every variant on it)
 TASKS = {
     # HAC's point-mass defaults (hrl_edu.hac); I = 20 episodes so phi is learned 4 times in 80 episodes
     "Point": ("PointFourRooms-v0", 40_000, 5_000, {"regularisation.interval": "20"}),
-    # the learnability setting of UR5 (`hrl-edu train hac UR5Reacher-v0 --preset tuned`, written out here)
-    "UR5": ("UR5Reacher-v0", 50_000, 5_000, {"time_scales": "25,25", "atomic_noise": "0.1", "subgoal_noise": "0.1",
-                                             "updates_per_episode": "300", "hac.batch_size": "256",
-                                             "regularisation.interval": "20"}),
-    # 50-step episodes: I = 100 (the issue's default) gives 6 updates of phi in 600 episodes
-    "Causal": ("CausalDependency-v0", 30_000, 2_500, {"time_scales": "10,5", "updates_per_episode": "20",
-                                                      "hac.batch_size": "256"}),
+    # the learnability setting of UR5 (tutorial 04): time scales 25,25, noise 0.1, 300 updates of 256
+    "UR5": ("UR5Reacher-v0", 50_000, 5_000, {**tuned("UR5Reacher-v0"), "regularisation.interval": "20"}),
+    # 50-step episodes: I = 100 (the issue's default) gives 6 updates of phi in 600 episodes; H 10,5, 20 updates of 256
+    "Causal": ("CausalDependency-v0", 30_000, 2_500, tuned("CausalDependency-v0")),
 }
 #: variant -> (algorithm, overrides)
 VARIANTS = {"hac": ("hac", {}), "chac": ("chac", {}), "hac-reg": ("hac-reg", {}), "rchac": ("rchac", {})}

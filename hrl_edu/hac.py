@@ -981,7 +981,7 @@ TASK_PRESETS: dict[str, dict[str, dict]] = {
         # per episode (0.2 per env step), the earlier try's setting. Measured (data/runs/learn_ant_s0): NOT
         # learned, greedy success 0 at all 18 evaluations up to 180k steps; level 0 never reaches a subgoal
         # (its torques saturate at +-1 and the ant stands still; tutorial 04).
-        "tuned": {"levels": 2, "time_scales": (20, 25), "updates_per_episode": 100, "batch_size": 256},
+        "tuned": {"time_scales": (20, 25), "updates_per_episode": 100},
     },
     "AntFourRooms-v0": {
         "levy": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30,
@@ -996,8 +996,7 @@ TASK_PRESETS: dict[str, dict[str, dict]] = {
         # HAC's 40 of 1024 (0.5 updates per env step): in an earlier try, 40 of 1024 stayed <= 0.2 greedy
         # success at 60k steps. Measured (data/runs/learn_ur5_s0, _s1): learned, greedy success 0.85 and 0.50 at
         # 100k steps, both seeds peaking at 0.85 (at 70k-100k).
-        "tuned": {"levels": 2, "time_scales": (25, 25), "atomic_noise": 0.1, "subgoal_noise": 0.1,
-                  "updates_per_episode": 300, "batch_size": 256},
+        "tuned": {"time_scales": (25, 25), "atomic_noise": 0.1, "subgoal_noise": 0.1, "updates_per_episode": 300},
         "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
     },
     "CausalDependency-v0": {
@@ -1007,7 +1006,7 @@ TASK_PRESETS: dict[str, dict[str, dict]] = {
         # episode (0.4 updates per env step; UR5's 300 per 600 is 0.5), the earlier try's setting. Measured
         # (data/runs/learn_causal_s0): NOT learned, greedy success 0-0.05 up to 100k steps; level 0 reaches 0.95
         # of its subgoals but the top level proposes the caged goal, never the button (tutorial 04).
-        "tuned": {"levels": 2, "time_scales": (10, 5), "updates_per_episode": 20, "batch_size": 256},
+        "tuned": {"time_scales": (10, 5), "updates_per_episode": 20},
     },
     "GoalPendulum-v0": {
         "levy": {"levels": 2, "time_scales": (32, 32), "atomic_noise": 0.1, "subgoal_noise": 0.1,

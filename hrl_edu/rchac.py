@@ -154,9 +154,10 @@ class HACReg(_hac.HAC):
         return z[0] if np.ndim(states) == 1 else z
 
     def _lower_goal(self, level, action, start):
-        if not self.hr.relative_subgoals:
-            return action
-        return (start + action).astype(np.float32)
+        goal = (start + action).astype(np.float32) if self.hr.relative_subgoals else action
+        if level == self.config.levels - 1:
+            self._attempt_goal = goal  # for the potential, once the attempt is over
+        return goal
 
     def _achieved_action(self, level, start):
         if level == self.config.levels - 1 and self._attempt_goal is not None:  # the potential: how close the attempt got
@@ -174,9 +175,6 @@ class HACReg(_hac.HAC):
             if chosen is not None:
                 action = np.clip(chosen, self.sub_low, self.sub_high).astype(np.float32)  # an action of the box
                 self.reg_stats["active_choices"] = self.reg_stats.get("active_choices", 0) + 1
-        if lvl.index == top:
-            start = self._sub
-            self._attempt_goal = (start + action) if self.hr.relative_subgoals else action
         return action
 
     def p_active(self) -> float:

@@ -134,6 +134,8 @@ def main(argv: list[str] | None = None) -> int:
     sw.add_argument("--workers", type=int, default=None, help="runs at once (default: the cores, or the Ray CPUs)")
     sw.add_argument("--address", default=None, help="a running Ray cluster (HOST:PORT, ray://HOST:10001, auto)")
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    dg = sub.add_parser("diagnose", help="read a run's per-level instruments: saturation, critic, relabels")
+    dg.add_argument("run_dir")
     rp = sub.add_parser("report", help="statistics over seeds, curves and steps-to-threshold for a dir of runs")
     rp.add_argument("run_dir", help="a sweep directory, or any directory of run directories")
     rp.add_argument("--out", default=None, help="where to write report.csv and the plots (default: run_dir)")
@@ -183,6 +185,11 @@ def main(argv: list[str] | None = None) -> int:
                 print("hrl-edu sweep: interrupted; run the same command again to continue", file=sys.stderr)
                 return 130
             return 1 if sweep.summary(manifest).get("failed") else 0
+        if args.command == "diagnose":
+            from hrl_edu import diagnostics
+
+            print(diagnostics.diagnose(args.run_dir))
+            return 0
         if args.command == "report":
             from hrl_edu import report
 

@@ -10,9 +10,10 @@ Critic, regression onto the one-step TD target (the next goal is the same goal `
     y = r + gamma * (1 - terminated) * Q_targ(s', pi_targ(s', g), g)         (optionally clipped)
     L_Q = mean_B (Q(s, a, g) - y)^2
 
-Actor, ascend the critic (with an optional L2 penalty on the normalised action)::
+Actor, ascend the critic (with an optional L2 penalty on the normalised action ``tanh(u)``, or
+on its pre-activation ``u``, where ``pi(s, g) = tanh(u) * half_range + mid``)::
 
-    L_pi = -mean_B Q(s, pi(s, g), g) + action_l2 * mean_B |pi(s, g)_normalised|^2
+    L_pi = -mean_B Q(s, pi(s, g), g) + action_l2 * mean_B |tanh(u)|^2        (or |u|^2)
 
 Target networks, Polyak averaging after each update (when ``use_target_networks``)::
 
@@ -46,6 +47,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,6 +56,7 @@ import torch
 from hrl_edu.nets import (
     Critic,
     DeterministicActor,
+    InputNorm,
     adam,
     batch_tensors,
     check_bounds,
@@ -108,7 +111,20 @@ class DDPGConfig:
     clip_target: bool = False
     """Clip the TD target to ``[-q_bound, 0]`` (Levy's HAC does, CHAC does not). Needs ``q_bound``."""
     action_l2: float = 0.0
-    """Weight of the L2 penalty on the normalised action (in [-1, 1]) in the actor loss (HER uses 1.0)."""
+    """Weight of the L2 penalty in the actor loss (OpenAI baselines' HER: 1.0 on the normalised action).
+    HAC's code has none (0), and nothing else keeps a deterministic actor off its bounds."""
+    action_penalty: str = "action"
+    """What ``action_l2`` penalises: "action" = the normalised action tanh(u) in [-1, 1] (baselines'
+    HER); "preactivation" = u itself, before the tanh. TRAP: once |u| > 3 the tanh is flat, so a
+    penalty on the action has no gradient left to pull a saturated actor back; one on u always has."""
+    normalise_inputs: bool = False
+    """Normalise obs and goal by running mean/std, clipped to +-``norm_clip`` (baselines' HER does;
+    HAC's code does not). See :class:`hrl_edu.nets.InputNorm`."""
+    norm_clip: float = 5.0
+    """Clip of the normalised inputs (baselines' HER: 5)."""
+    q_slack: float = 0.0
+    """Widen the bounded critic to [-(1+s)H, sH] (:class:`hrl_edu.nets.Critic`), so the targets 0 and
+    -H are reached at finite logits. 0 = HAC's [-H, 0]."""
 
     def __post_init__(self):
         self.hidden = tuple(self.hidden)
@@ -120,6 +136,17 @@ class DDPGConfig:
             raise ValueError(f"random_action_prob must be in [0, 1]; got {self.random_action_prob}")
         if self.clip_target and self.q_bound is None:
             raise ValueError("clip_target=True needs q_bound (the target is clipped to [-q_bound, 0])")
+        if self.action_penalty not in ACTION_PENALTIES:
+            raise ValueError(f"action_penalty must be one of {list(ACTION_PENALTIES)}; got {self.action_penalty!r}")
+        for name in ("action_l2", "q_slack"):
+            if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
+                raise ValueError(f"{name} must be a finite number >= 0; got {getattr(self, name)!r}")
+        if not (math.isfinite(self.norm_clip) and self.norm_clip > 0):
+            raise ValueError(f"norm_clip must be a finite number > 0; got {self.norm_clip!r}")
+
+
+#: what DDPGConfig.action_l2 may penalise
+ACTION_PENALTIES = ("action", "preactivation")
 
 
 class DDPG:
@@ -159,8 +186,12 @@ class DDPG:
         # change the random stream of the caller (or of another learner).
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(seed)
-            self.actor = DeterministicActor(obs_dim, goal_dim, self.low, self.high, cfg.hidden)
-            self.critic = Critic(obs_dim, goal_dim, self.act_dim, cfg.hidden, cfg.q_bound, cfg.q_init)
+            # One normaliser shared by actor and critic (None: raw inputs, HAC's code).
+            self.norm = InputNorm(obs_dim, goal_dim, cfg.norm_clip) if cfg.normalise_inputs else None
+            self.actor = DeterministicActor(obs_dim, goal_dim, self.low, self.high, cfg.hidden, self.norm)
+            self.critic = Critic(
+                obs_dim, goal_dim, self.act_dim, cfg.hidden, cfg.q_bound, cfg.q_init, cfg.q_slack, self.norm
+            )
         self.actor.to(self.device)
         self.critic.to(self.device)
         if cfg.use_target_networks:
@@ -208,6 +239,8 @@ class DDPG:
             self.device,
         )
         obs, goal, action = b["obs"], b["goal"], b["action"]
+        if self.norm is not None:  # statistics of the replay distribution, before this step uses them
+            self.norm.update(obs, goal)
 
         # 1. TD target, no gradient. The next goal is the same goal g.
         with torch.no_grad():
@@ -225,12 +258,13 @@ class DDPG:
         # 3. Actor step. Freeze the critic so backward() computes no critic weight gradients
         #    (they would be wasted work; the critic optimiser would ignore them anyway).
         self.critic.requires_grad_(False)
-        pi = self.actor(obs, goal)
+        u = self.actor.preactivation(obs, goal)
+        pi = self.actor.squash(u)
         actor_loss = -self.critic(obs, pi, goal).mean()
         if cfg.action_l2 > 0:
-            actor_loss = (
-                actor_loss + cfg.action_l2 * (((pi - self.actor.mid) / self.actor.half_range) ** 2).mean()
-            )
+            # "action": the normalised action tanh(u) (baselines' HER); "preactivation": u itself.
+            penalised = torch.tanh(u) if cfg.action_penalty == "action" else u
+            actor_loss = actor_loss + cfg.action_l2 * (penalised**2).mean()
         self.actor_opt.zero_grad(set_to_none=True)
         actor_loss.backward()
         self.actor_opt.step()

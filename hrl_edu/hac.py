@@ -49,6 +49,11 @@ Critic bound. With rewards in :math:`\{-1, 0\}` and at most :math:`H_i` actions 
 return lies in :math:`[-H_i, 0]`, and the penalty is :math:`-H_i`. Each level's critic is
 :math:`Q_i = -H_i \cdot \sigma(\cdot)` (:class:`hrl_edu.nets.Critic` with ``q_bound = H_i``),
 no target networks, optionally with the TD target clipped to :math:`[-H_i, 0]` (Levy).
+TRAP: 0 (goal reached) and :math:`-H_i` (the penalty, and every clipped target) are the sigmoid's
+asymptotes, so regressing onto them drives the critic's logits towards :math:`\pm\infty`, where
+:math:`\partial Q / \partial a \approx 0` and the actor stops learning. ``q_slack`` (in the
+learner's config) widens the range so both ends sit at finite logits; :meth:`HAC.diagnostics`
+measures the share of saturated logits.
 
 Algorithm 1 (the paper's, in our words; the line numbers are cited in the code)
 --------------------------------------------------------------------------------
@@ -152,6 +157,7 @@ __all__ = [
     "hindsight_action",
     "hindsight_goal_transitions",
     "subgoal_penalty",
+    "window_goal_indices",
 ]
 
 #: transition kinds, by their code in a buffer's ``kind`` field
@@ -217,8 +223,9 @@ class HACConfig:
     min_buffer_size: int = 250
     """A level updates only once its buffer holds more than this many transitions (Levy: 250)."""
     clip_target: bool = True
-    """Clip the TD target to [-H_i, 0] (Levy: True; CHAC: False). Keeps targets inside the range the
-    sigmoid-bounded critic can represent, so its sigmoid is not pushed into saturation."""
+    """Clip the TD target to [-H_i, 0] (Levy: True; CHAC: False). TRAP: this keeps targets inside the
+    critic's range but puts many of them exactly ON its ends (0, -H_i), the sigmoid's asymptotes, which
+    pushes the logits towards +-infinity (saturation; dQ/da ~ 0). The critic's ``q_slack`` avoids that."""
     atomic_noise: float = 0.2
     """Level 0's Gaussian exploration noise std, as a fraction of the action half-range (Levy ant, CHAC: 0.2)."""
     subgoal_noise: float = 0.2
@@ -228,6 +235,13 @@ class HACConfig:
     The noise fields apply to DDPG; SAC explores by sampling its policy."""
     gamma: float = 0.98
     """Discount at every level (Levy's and CHAC's critics: 0.98)."""
+    l0_goal_horizon: int = 0
+    """Where level 0's hindsight goals come from (below the top level only). 0 = HAC: the achieved
+    subgoals of the same attempt (at most H_0 steps ahead). N > 0 = the next N primitive steps of the
+    *episode*, across attempt boundaries (HER's "future" within that window, ``n_sampled_goal`` goals
+    per transition; ``hindsight_goal`` is not used at level 0). Why: if the body moves less than the
+    subgoal threshold in H_0 steps under exploration (the ant: ~0.4 against 0.5), nearly every
+    same-attempt goal is already met at the start and teaches nothing about moving."""
     eval_until_timeout: bool = True
     """Greedy evaluation only: the top level keeps proposing subgoals until its goal is reached or the env's
     time limit ends the episode, instead of stopping after H_top subgoals (Levy's test mode). Training
@@ -274,6 +288,7 @@ class HACConfig:
             ("max_buffer_size", 1),
             ("learning_starts_episodes", 0),
             ("min_buffer_size", 0),
+            ("l0_goal_horizon", 0),
         ):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
@@ -426,6 +441,17 @@ def hindsight_goal_transitions(
     return {"row": rows, "goal": out["goal"], "reward": out["reward"], "terminated": out["terminated"]}
 
 
+def window_goal_indices(rows: np.ndarray, T: int, horizon: int, rng: np.random.Generator) -> np.ndarray:
+    r"""Goal indices :math:`t' \sim U\{t, ..., \min(t + horizon, T - 1)\}` for each row ``t`` (pure, vectorised).
+
+    >>> window_goal_indices(np.array([0, 3, 9]), 10, 0, np.random.default_rng(0)).tolist()
+    [0, 3, 9]
+    """
+    rows = np.asarray(rows, np.int64)
+    last = np.minimum(rows + horizon, T - 1)
+    return rows + np.floor(rng.random(rows.size) * (last - rows + 1)).astype(np.int64)
+
+
 def buffer_capacity(level: int, config: HACConfig) -> int:
     r"""Transitions level ``level``'s buffer holds (ALGORITHMS.md's rule, with H per level).
 
@@ -535,6 +561,7 @@ class HAC:
         self.action_dtype = env.action_space.dtype
         u = env.unwrapped
         top = cfg.levels - 1
+        self._position_dims = None
         if cfg.levels > 1:
             self.sub_low, self.sub_high, self.sub_threshold, self.project = self._subgoal_space(u)
             sub_threshold = self.sub_threshold
@@ -610,11 +637,14 @@ class HAC:
         self._hit = np.zeros(cfg.levels, np.int64)  # ... reached by level j-1
         self._tested = np.zeros(cfg.levels, np.int64)
         self._penalised = np.zeros(cfg.levels, np.int64)
+        self._ep0: list[tuple] = []  # level 0's attempts, for episode-wide hindsight goals (l0_goal_horizon)
 
         # Levy's test mode: in evaluation the top level may use the env's whole time limit.
         limited = getattr(env.spec, "max_episode_steps", None) is not None
         self._top_unbounded = (not train) and cfg.eval_until_timeout and limited
         self._run_level(top, np.asarray(obs["desired_goal"]), testing=False)
+        if train and self._ep0:
+            self._store_episode_goals_l0()
         if on_step is not None:
             on_step(self._markers())
 
@@ -698,6 +728,9 @@ class HAC:
 
         :mod:`hrl_edu.rchac` replaces it with a learned representation phi(s)."""
         low, high, thr = _check_subgoal_space(u, self.obs_dim)
+        # which subgoal dimensions are positions (for the position-only relabel instrument), if the env says
+        dims = getattr(u, "subgoal_position_dims", None)
+        self._position_dims = None if dims is None else np.asarray(dims, np.int64)
         return low, high, thr, u.project_to_subgoal
 
     def _propose(self, lvl: _Level, goal: np.ndarray, explore: bool) -> np.ndarray:
@@ -743,19 +776,29 @@ class HAC:
                 out.append((np.array(sub[: self.goal_dim], dtype=np.float64), render.level_rgba(j)))
         return out
 
+    def _episode_goals_l0(self) -> bool:
+        """Whether level 0's hindsight goals are drawn episode-wide (``l0_goal_horizon``) instead of per attempt."""
+        return self.config.l0_goal_horizon > 0 and self.config.levels > 1
+
     def _store_attempt(self, lvl: _Level) -> None:
         """Write the attempt's three transition kinds into the level's buffer (Alg. 1 L12, L15, L19)."""
         cfg = self.config
         T, P = lvl.n, lvl.n_pen
         goal = np.asarray(self._goals[lvl.index], np.float32)
-        hg = hindsight_goal_transitions(
-            lvl.ag2[:T],
-            lvl.reward_fn,
-            self.rng,
-            cfg.hindsight_goal,
-            cfg.n_sampled_goal,
-            cfg.n_hindsight_goals,
-        )
+        if lvl.index == 0 and self._episode_goals_l0():
+            # Hindsight goals later, over the episode (_store_episode_goals_l0); keep the attempt.
+            self._ep0.append((lvl.s[:T].copy(), lvl.a[:T].copy(), lvl.s2[:T].copy(), lvl.ag2[:T].copy()))
+            hg = {"row": np.zeros(0, np.int64), "goal": np.zeros((0, lvl.goal_dim), np.float32),
+                  "reward": np.zeros(0, np.float32), "terminated": np.zeros(0, np.float32)}
+        else:
+            hg = hindsight_goal_transitions(
+                lvl.ag2[:T],
+                lvl.reward_fn,
+                self.rng,
+                cfg.hindsight_goal,
+                cfg.n_sampled_goal,
+                cfg.n_hindsight_goals,
+            )
         rows = hg["row"]
         n_hg = rows.size
         episode = {
@@ -782,6 +825,55 @@ class HAC:
         lvl.buffer.add_episode(episode)
         if self._record is not None:
             self._record[lvl.index].append(episode)
+
+    def _store_episode_goals_l0(self) -> None:
+        r"""Level 0's hindsight goals over the whole episode (``l0_goal_horizon`` = N > 0).
+
+        For every level-0 transition t of the episode, ``n_sampled_goal`` goals
+        :math:`g' = \phi(s'_{t'})` with :math:`t' \sim U\{t, \dots, \min(t + N, T - 1)\}`
+        (:func:`window_goal_indices`), rewards recomputed, terminated = [r = 0]."""
+        lvl, cfg = self.levels[0], self.config
+        s, a, s2, ag2 = (np.concatenate(x) for x in zip(*self._ep0, strict=True))
+        self._ep0 = []
+        rows = np.repeat(np.arange(len(s), dtype=np.int64), cfg.n_sampled_goal)
+        goal_idx = window_goal_indices(rows, len(s), cfg.l0_goal_horizon, self.rng)
+        goal = ag2[goal_idx]
+        reward = np.asarray(lvl.reward_fn(ag2[rows], goal), np.float32)
+        episode = {
+            "obs": s[rows], "goal": goal, "action": a[rows], "reward": reward, "next_obs": s2[rows],
+            "terminated": (reward == 0.0).astype(np.float32),
+            "kind": np.full(rows.size, HINDSIGHT_GOAL, np.int8),
+        }
+        if rows.size:
+            lvl.buffer.add_episode(episode)
+        if self._record is not None:
+            self._record[0].append(episode)
+
+    # ------------------------------------------------------------------------------ instruments
+    def diagnostics(self, n: int = 1024) -> dict[str, float]:
+        """Each level's instruments on ``n`` transitions of its buffer (:mod:`hrl_edu.diagnostics`).
+
+        ``l{i}_sat`` share of actor outputs with |pre-tanh| > 3; ``l{i}_q_sens`` =
+        mean Q(s, pi(s, g), g) - Q(s, a_uniform, g); ``l{i}_logit_out6`` share of critic logits
+        beyond +-6 and ``l{i}_logit_mean``; ``l{i}_r0_{ha,hg,test}`` share of r = 0 rows per
+        transition kind, and ``l{i}_r0pos_{ha,hg}`` the same on the subgoal's position dimensions
+        alone (below the top, when the env names them). Uses its own generator: calling it does
+        not change the training run."""
+        from hrl_edu import diagnostics as diag
+
+        rng = np.random.default_rng(12345 + self.n_updates)
+        out: dict[str, float] = {}
+        for lvl in self.levels:
+            if len(lvl.buffer) == 0:
+                continue
+            idx = lvl.buffer.sample_indices(min(n, len(lvl.buffer)), rng)
+            batch = {k: lvl.buffer.data[k][idx] for k in lvl.buffer.fields}
+            pos = None
+            if lvl.index < self.config.levels - 1 and self._position_dims is not None:
+                pos = (self.project(batch["next_obs"]), self.sub_threshold, self._position_dims)
+            stats = diag.level_instruments(lvl.learner, batch, rng, position=pos)
+            out.update({f"l{lvl.index}_{k}": v for k, v in stats.items()})
+        return out
 
     # ------------------------------------------------------------------------------ learning
     def update(self) -> dict[str, float]:

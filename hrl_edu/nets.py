@@ -84,21 +84,94 @@ def check_bounds(low, high) -> tuple[np.ndarray, np.ndarray]:
     return low, high
 
 
+class InputNorm(nn.Module):
+    r"""Running mean/std normalisation of the ``(obs, goal)`` inputs, clipped (OpenAI baselines' HER).
+
+    ::
+
+        obs_n  = clip((obs  - mean_obs)  / sqrt(var_obs  + eps), -clip, clip)
+        goal_n = clip((goal - mean_goal) / sqrt(var_goal + eps), -clip, clip)
+
+    Why: a raw ant state mixes absolute positions (|x| up to 12), angles and joint speeds; the
+    first layer then sees inputs whose scales differ by 10-100x, and a tanh actor fed large
+    inputs saturates early. The statistics are *buffers* (saved in ``state_dict``, moved by
+    ``.to``), updated by the learner from each training batch (:meth:`update`: Chan et al.'s
+    parallel merge of count, mean, M2), so they estimate the replay buffer's distribution.
+    One instance is shared by a learner's actor and critics, so they always see the same
+    normalised inputs; target copies are synced by :func:`polyak_update`, which copies buffers.
+    """
+
+    def __init__(self, obs_dim: int, goal_dim: int, clip: float = 5.0, eps: float = 1e-2):
+        super().__init__()
+        self.clip, self.eps = float(clip), float(eps)
+        self.register_buffer("count", torch.zeros((), dtype=torch.float64))
+        for name, dim in (("obs", obs_dim), ("goal", goal_dim)):
+            self.register_buffer(f"{name}_mean", torch.zeros(dim, dtype=torch.float64))
+            self.register_buffer(f"{name}_m2", torch.zeros(dim, dtype=torch.float64))
+            self.register_buffer(f"{name}_scale", torch.ones(dim))  # 1 / sqrt(var + eps), float32
+            self.register_buffer(f"{name}_shift", torch.zeros(dim))  # the mean, float32
+
+    @torch.no_grad()
+    def update(self, obs: torch.Tensor, goal: torch.Tensor) -> None:
+        """Merge a batch ``(B, obs_dim)``, ``(B, goal_dim)`` into the running statistics."""
+        n_b = obs.shape[0]
+        if n_b == 0:
+            return
+        n_a = self.count.item()
+        n = n_a + n_b
+        for name, x in (("obs", obs), ("goal", goal)):
+            x = x.double()
+            mean_b = x.mean(0)
+            m2_b = ((x - mean_b) ** 2).sum(0)
+            mean, m2 = getattr(self, f"{name}_mean"), getattr(self, f"{name}_m2")
+            delta = mean_b - mean
+            mean += delta * (n_b / n)
+            m2 += m2_b + delta**2 * (n_a * n_b / n)
+            var = m2 / n
+            getattr(self, f"{name}_shift").copy_(mean.float())
+            getattr(self, f"{name}_scale").copy_((1.0 / torch.sqrt(var + self.eps)).float())
+        self.count.fill_(n)
+
+    def forward(self, obs: torch.Tensor, goal: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        c = self.clip
+        return (
+            ((obs - self.obs_shift) * self.obs_scale).clamp(-c, c),
+            ((goal - self.goal_shift) * self.goal_scale).clamp(-c, c),
+        )
+
+
 class DeterministicActor(nn.Module):
     """``pi(s, g) = tanh(mlp([s, g])) * half_range + mid``: a deterministic action in the box."""
 
     def __init__(
-        self, obs_dim: int, goal_dim: int, action_low, action_high, hidden: tuple[int, ...] = (64, 64, 64)
+        self,
+        obs_dim: int,
+        goal_dim: int,
+        action_low,
+        action_high,
+        hidden: tuple[int, ...] = (64, 64, 64),
+        norm: InputNorm | None = None,
     ):
         super().__init__()
         low, high = check_bounds(action_low, action_high)
         self.net = mlp(obs_dim + goal_dim, tuple(hidden), low.size)
+        self.norm = norm  # optional shared input normaliser (see InputNorm)
         # Buffers (not parameters): they move with .to(device) and are saved in state_dict.
         self.register_buffer("mid", torch.as_tensor((high + low) / 2))
         self.register_buffer("half_range", torch.as_tensor((high - low) / 2))
 
+    def preactivation(self, obs: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
+        """``u = mlp([s, g])``, before the tanh. ``|u| > 3`` means the action sits at its bound
+        (tanh(3) = 0.995) where the actor's gradient vanishes: the saturation instrument."""
+        if self.norm is not None:
+            obs, goal = self.norm(obs, goal)
+        return self.net(torch.cat([obs, goal], dim=-1))
+
+    def squash(self, u: torch.Tensor) -> torch.Tensor:
+        return torch.tanh(u) * self.half_range + self.mid
+
     def forward(self, obs: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
-        return torch.tanh(self.net(torch.cat([obs, goal], dim=-1))) * self.half_range + self.mid
+        return self.squash(self.preactivation(obs, goal))
 
 
 class SquashedGaussianActor(nn.Module):
@@ -134,14 +207,23 @@ class SquashedGaussianActor(nn.Module):
         hidden: tuple[int, ...] = (256, 256, 256),
         log_std_min: float = -20.0,
         log_std_max: float = 2.0,
+        norm: InputNorm | None = None,
     ):
         super().__init__()
         low, high = check_bounds(action_low, action_high)
         self.act_dim = low.size
         self.net = mlp(obs_dim + goal_dim, tuple(hidden), 2 * self.act_dim)  # [mean, log_std]
+        self.norm = norm
         self.log_std_min, self.log_std_max = log_std_min, log_std_max
         self.register_buffer("mid", torch.as_tensor((high + low) / 2))
         self.register_buffer("half_range", torch.as_tensor((high - low) / 2))
+
+    def preactivation(self, obs: torch.Tensor, goal: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """``(mean, raw log_std)`` of the Gaussian before the tanh squash."""
+        if self.norm is not None:
+            obs, goal = self.norm(obs, goal)
+        mean, log_std = self.net(torch.cat([obs, goal], dim=-1)).chunk(2, dim=-1)
+        return mean, log_std
 
     def forward(
         self,
@@ -151,7 +233,7 @@ class SquashedGaussianActor(nn.Module):
         generator: torch.Generator | None = None,
         with_log_prob: bool = True,
     ) -> tuple[torch.Tensor, torch.Tensor | None]:
-        mean, log_std = self.net(torch.cat([obs, goal], dim=-1)).chunk(2, dim=-1)
+        mean, log_std = self.preactivation(obs, goal)
         log_std = log_std.clamp(self.log_std_min, self.log_std_max)
         std = log_std.exp()
         if deterministic:
@@ -181,10 +263,19 @@ def bounded_q_offset(q_bound: float, q_init: float) -> float:
 
 
 class Critic(nn.Module):
-    """``Q(s, a, g) = mlp([s, a, g])``, or HAC's bounded ``-H * sigmoid(mlp(...) + offset)`` in [-H, 0].
+    r"""``Q(s, a, g) = mlp([s, a, g])``, or HAC's bounded ``-H * sigmoid(mlp(...) + offset)`` in [-H, 0].
 
     Pass ``q_bound=H`` for the bounded version; ``q_init`` is its initial output (see the
     module docstring for the offset). Returns a flat ``(B,)`` tensor.
+
+    ``q_slack = s > 0`` widens the range to :math:`[-(1+s)H,\; sH]`::
+
+        Q = s H - (1 + 2 s) H * sigmoid(x + offset)
+
+    TRAP (why the slack exists): HAC's true values include exactly 0 (goal reached) and, with
+    Levy's target clipping, exactly -H. Those are the sigmoid's *asymptotes*: regressing onto
+    them pushes the logit x towards +-infinity, where dQ/da = 0 and the actor learns nothing.
+    With slack both ends are reached at finite logits.
     """
 
     def __init__(
@@ -195,18 +286,37 @@ class Critic(nn.Module):
         hidden: tuple[int, ...] = (64, 64, 64),
         q_bound: float | None = None,
         q_init: float = -0.067,
+        q_slack: float = 0.0,
+        norm: InputNorm | None = None,
     ):
         super().__init__()
+        if q_slack < 0:
+            raise ValueError(f"q_slack must be >= 0; got {q_slack}")
         self.net = mlp(obs_dim + act_dim + goal_dim, tuple(hidden), 1)
-        self.q_bound = q_bound
-        self.offset = None if q_bound is None else bounded_q_offset(q_bound, q_init)
+        self.q_bound, self.q_slack = q_bound, float(q_slack)
+        self.norm = norm
+        if q_bound is None:
+            self.offset = None
+        else:  # q_init = sH - (1+2s)H sigmoid(offset)  <=>  sigmoid(offset) = (sH - q_init) / ((1+2s)H)
+            s = self.q_slack
+            self.offset = bounded_q_offset((1 + 2 * s) * q_bound, q_init - s * q_bound)
 
-    def forward(self, obs: torch.Tensor, action: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
+    def logit(self, obs: torch.Tensor, action: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
+        """The pre-sigmoid ``x + offset`` (bounded critic) or Q itself (unbounded), ``(B,)``."""
+        if self.norm is not None:
+            obs, goal = self.norm(obs, goal)
         # TRAP: squeeze to (B,). A (B, 1) Q minus a (B,) target broadcasts to (B, B) silently.
         x = self.net(torch.cat([obs, action, goal], dim=-1)).squeeze(-1)
+        return x if self.q_bound is None else x + self.offset
+
+    def forward(self, obs: torch.Tensor, action: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
+        x = self.logit(obs, action, goal)
         if self.q_bound is None:
             return x
-        return -self.q_bound * torch.sigmoid(x + self.offset)
+        s, H = self.q_slack, self.q_bound
+        if s == 0.0:
+            return -H * torch.sigmoid(x)
+        return s * H - (1 + 2 * s) * H * torch.sigmoid(x)
 
 
 class DiscreteCritic(nn.Module):
@@ -294,6 +404,12 @@ def adam(params, lr: float, device: torch.device) -> torch.optim.Adam:
 
 @torch.no_grad()
 def polyak_update(target: nn.Module, source: nn.Module, tau: float) -> None:
-    """``theta_target <- (1 - tau) * theta_target + tau * theta``, in place, for every parameter."""
+    """``theta_target <- (1 - tau) * theta_target + tau * theta`` for every parameter; buffers are copied.
+
+    Buffers (e.g. :class:`InputNorm`'s statistics) are not learned: the target must normalise
+    its inputs exactly as the online network does, so they are copied, not averaged."""
     for p_target, p in zip(target.parameters(), source.parameters(), strict=True):
         p_target.lerp_(p, tau)
+    for b_target, b in zip(target.buffers(), source.buffers(), strict=True):
+        if b_target is not b:
+            b_target.copy_(b)

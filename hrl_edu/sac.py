@@ -66,6 +66,7 @@ from hrl_edu.ddpg import td_target
 from hrl_edu.nets import (
     Critic,
     DiscreteCritic,
+    InputNorm,
     SquashedGaussianActor,
     adam,
     batch_tensors,
@@ -102,6 +103,12 @@ class SACConfig:
     """Initial output of the bounded critics. Ignored when ``q_bound`` is None."""
     clip_target: bool = False
     """Clip the soft TD target to ``[-q_bound, 0]``. Needs ``q_bound``."""
+    normalise_inputs: bool = False
+    """Normalise obs and goal by running mean/std, clipped to +-``norm_clip`` (:class:`hrl_edu.nets.InputNorm`)."""
+    norm_clip: float = 5.0
+    """Clip of the normalised inputs (baselines' HER: 5)."""
+    q_slack: float = 0.0
+    """Widen bounded critics to [-(1+s)H, sH] (:class:`hrl_edu.nets.Critic`); 0 = [-H, 0]."""
     log_std_min: float = -20.0
     """Lower clamp of the policy's log std (Spinning Up)."""
     log_std_max: float = 2.0
@@ -148,11 +155,13 @@ class SAC:
 
         with torch.random.fork_rng(devices=[]):  # deterministic init, caller's RNG untouched
             torch.manual_seed(seed)
+            self.norm = InputNorm(obs_dim, goal_dim, cfg.norm_clip) if cfg.normalise_inputs else None
             self.actor = SquashedGaussianActor(
-                obs_dim, goal_dim, self.low, self.high, cfg.hidden, cfg.log_std_min, cfg.log_std_max
+                obs_dim, goal_dim, self.low, self.high, cfg.hidden, cfg.log_std_min, cfg.log_std_max, self.norm
             )
-            self.q1 = Critic(obs_dim, goal_dim, self.act_dim, cfg.hidden, cfg.q_bound, cfg.q_init)
-            self.q2 = Critic(obs_dim, goal_dim, self.act_dim, cfg.hidden, cfg.q_bound, cfg.q_init)
+            critic_args = (obs_dim, goal_dim, self.act_dim, cfg.hidden, cfg.q_bound, cfg.q_init, cfg.q_slack, self.norm)
+            self.q1 = Critic(*critic_args)
+            self.q2 = Critic(*critic_args)
         self.actor.to(self.device)
         self.critics = nn.ModuleList([self.q1, self.q2]).to(self.device)
         self.critics_target = copy.deepcopy(self.critics).requires_grad_(False)
@@ -198,6 +207,8 @@ class SAC:
             self.device,
         )
         obs, goal, next_obs = b["obs"], b["goal"], b["next_obs"]
+        if self.norm is not None:
+            self.norm.update(obs, goal)
         alpha = self.log_alpha.exp().detach()
 
         # 1. Soft TD target: a fresh action from the *current* policy at s', the min of the

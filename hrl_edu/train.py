@@ -622,6 +622,8 @@ def train(
             row.update(evaluate(agent, eval_env, train_cfg.eval_episodes, train_cfg.eval_seed))
             row["wall_s"] = round(wall_before + time.perf_counter() - start, 3)
             row.update({k: float(np.mean(v)) for k, v in window.items()})
+            if hasattr(agent, "diagnostics"):  # per-level instruments (hrl_edu.diagnostics)
+                row.update(agent.diagnostics())
             rows.append(row)
             window.clear()
             while next_eval <= env_steps:

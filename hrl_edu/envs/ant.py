@@ -8,7 +8,12 @@ motors, actions in [-1, 1]^8, each held for 15 physics steps of 0.02 s (RK4), i.
   angular velocity and the 8 joint speeds.
 * End goal = the torso position ``s[:3] = [x, y, z]``.
 * Subgoal = ``[x, y, min(z, 1), clip(vx, -3, 3), clip(vy, -3, 3)]`` (``project_to_subgoal``):
-  a higher level also says how fast the torso should be moving when it gets there.
+  a higher level also says how fast the torso should be moving when it gets there. Variants
+  (``subgoal=``): ``"xyz_v"`` (HAC's, the default), ``"xyz"`` and ``"xy"`` (position only).
+* Body (``body=``): ``"hac"`` (default) is HAC's published ant: density 5, joint armature 1,
+  friction "1 0.5 0.5", contact margin 0.01 (``assets/ant_body.xml``); ``"heavy"`` is the same
+  geometry at density 50 (10x the mass), armature 0.5 and default contacts
+  (``assets/ant_body_heavy.xml``), the body of hrl-edu's first ant.
 * Success: every coordinate within its threshold (not a Euclidean ball).
 
 Tasks (ALGORITHMS.md section 1a):
@@ -70,6 +75,12 @@ SUBGOAL_Z_MAX, SUBGOAL_V_MAX = 1.0, 3.0
 __all__ = ["AntReacherEnv", "AntFourRoomsEnv", "room_of", "ROOM_SIGNS", "INITIAL_QPOS", "SPECS"]
 
 
+#: body variants: name -> the body file the arena includes
+BODIES = {"hac": "ant_body.xml", "heavy": "ant_body_heavy.xml"}
+#: subgoal variants: name -> indices into [x, y, z, vx, vy]
+SUBGOALS = {"xyz_v": (0, 1, 2, 3, 4), "xyz": (0, 1, 2), "xy": (0, 1)}
+
+
 class _AntEnv(MujocoGoalEnv):
     """Shared ant logic: state, goals, subgoal projection. Subclasses choose arena and sampling."""
 
@@ -77,8 +88,14 @@ class _AntEnv(MujocoGoalEnv):
     nq, nv = 15, 14
 
     def __init__(
-        self, xml_file, goal_low, goal_high, goal_threshold, subgoal_xy, subgoal_threshold, **kwargs
+        self, xml_file, goal_low, goal_high, goal_threshold, subgoal_xy, subgoal_threshold,
+        body: str = "hac", subgoal: str = "xyz_v", **kwargs
     ):
+        if body not in BODIES:
+            raise ValueError(f"body={body!r} unknown; allowed: {', '.join(map(repr, BODIES))}")
+        if subgoal not in SUBGOALS:
+            raise ValueError(f"subgoal={subgoal!r} unknown; allowed: {', '.join(map(repr, SUBGOALS))}")
+        self.body, self.subgoal = body, subgoal
         kwargs.setdefault("camera", "top")
         super().__init__(xml_file, **kwargs)
         if (self.model.nq, self.model.nv, self.model.nu) != (self.nq, self.nv, 8):
@@ -86,9 +103,13 @@ class _AntEnv(MujocoGoalEnv):
                 f"{xml_file}: expected nq=15, nv=14, nu=8; got {self.model.nq}, {self.model.nv}, {self.model.nu}"
             )
         self.goal_threshold = np.asarray(goal_threshold, dtype=np.float64)
-        self.subgoal_low = np.array([-subgoal_xy, -subgoal_xy, 0.0, -SUBGOAL_V_MAX, -SUBGOAL_V_MAX])
-        self.subgoal_high = np.array([subgoal_xy, subgoal_xy, SUBGOAL_Z_MAX, SUBGOAL_V_MAX, SUBGOAL_V_MAX])
-        self.subgoal_threshold = np.asarray(subgoal_threshold, dtype=np.float64)
+        keep = list(SUBGOALS[subgoal])
+        self._sub_dims = np.asarray(keep)
+        self.subgoal_low = np.array([-subgoal_xy, -subgoal_xy, 0.0, -SUBGOAL_V_MAX, -SUBGOAL_V_MAX])[keep]
+        self.subgoal_high = np.array([subgoal_xy, subgoal_xy, SUBGOAL_Z_MAX, SUBGOAL_V_MAX, SUBGOAL_V_MAX])[keep]
+        self.subgoal_threshold = np.asarray(subgoal_threshold, dtype=np.float64)[keep]
+        #: which subgoal dimensions are positions (x, y, z): read by HAC's relabel instrument
+        self.subgoal_position_dims = tuple(i for i, d in enumerate(keep) if d < 3)
         inf = np.inf
         self.observation_space = spaces.Dict(
             {
@@ -107,10 +128,25 @@ class _AntEnv(MujocoGoalEnv):
     def achieved_goal(self, state):
         return np.asarray(state)[..., :3].copy()
 
+    def _load_model(self, xml_file):
+        import mujoco
+
+        from hrl_edu.envs.base import ASSETS
+
+        body = BODIES[self.body]
+        if body == BODIES["hac"]:
+            return super()._load_model(xml_file)
+        text = (ASSETS / xml_file).read_text().replace(f'file="{BODIES["hac"]}"', f'file="{body}"')
+        return mujoco.MjModel.from_xml_string(text, assets={body: (ASSETS / body).read_bytes()})
+
     def project_to_subgoal(self, state):
-        """``[x, y, min(z, 1), clip(vx, +-3), clip(vy, +-3)]``, vectorised over leading axes."""
+        """``[x, y, min(z, 1), clip(vx, +-3), clip(vy, +-3)]`` (the ``subgoal`` variant's entries), vectorised."""
         s = np.asarray(state)
         z = np.minimum(s[..., 2:3], SUBGOAL_Z_MAX)
+        if self.subgoal == "xy":
+            return s[..., :2].copy()
+        if self.subgoal == "xyz":
+            return np.concatenate([s[..., :2], z], axis=-1)
         v = np.clip(s[..., self.nq : self.nq + 2], -SUBGOAL_V_MAX, SUBGOAL_V_MAX)
         return np.concatenate([s[..., :2], z, v], axis=-1)
 
@@ -148,12 +184,19 @@ class AntReacherEnv(_AntEnv):
     goal_range = 9.5
     min_start_distance = 8.0
 
-    def __init__(self, goal_sampler: str = "paper", **kwargs):
+    def __init__(self, goal_sampler: str = "paper", goal_distance: tuple[float, float] | None = None, **kwargs):
         if goal_sampler not in self.GOAL_SAMPLERS:
             raise ValueError(
                 f"goal_sampler={goal_sampler!r} unknown; allowed: {', '.join(map(repr, self.GOAL_SAMPLERS))}"
             )
+        if goal_distance is not None:
+            lo, hi = (float(v) for v in goal_distance)
+            if not 0 <= lo <= hi <= 2 * self.goal_range:
+                raise ValueError(f"goal_distance=(lo, hi) needs 0 <= lo <= hi <= {2 * self.goal_range}; got {goal_distance}")
+            goal_distance = (lo, hi)
         self.goal_sampler = goal_sampler
+        #: (lo, hi): "level 0 alone" mode, the goal is drawn lo..hi from the start in the plane
+        self.goal_distance = goal_distance
         r = self.goal_range
         super().__init__(
             "ant_reacher.xml",
@@ -173,6 +216,18 @@ class AntReacherEnv(_AntEnv):
 
     def _reset_state(self, goal):
         r = self.goal_range
+        if self.goal_distance is not None:  # start anywhere; move the goal to lo..hi from it
+            lo, hi = self.goal_distance
+            while True:
+                xy = self.np_random.uniform(-r, r, size=2)
+                angle = self.np_random.uniform(0, 2 * np.pi)
+                dist = self.np_random.uniform(lo, hi)
+                g = xy + dist * np.array([np.cos(angle), np.sin(angle)])
+                if np.all(np.abs(g) <= r):
+                    break
+            goal[:2] = g  # the base class keeps this array as the episode's goal
+            self._place(xy)
+            return
         while True:  # rejection sampling; at worst (goal in a corner) at least about 1 draw in 2 is kept
             xy = self.np_random.uniform(-r, r, size=2)
             if np.linalg.norm(xy - goal[:2]) >= self.min_start_distance:

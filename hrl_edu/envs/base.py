@@ -100,7 +100,7 @@ class MujocoGoalEnv(gym.Env):
     ):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode={render_mode!r} not supported; allowed: {self.metadata['render_modes']} or None")
-        self.model = mujoco.MjModel.from_xml_path(str(ASSETS / xml_file))
+        self.model = self._load_model(xml_file)
         self.data = mujoco.MjData(self.model)
         self.render_mode = render_mode
         self.width, self.height, self.camera, self.pretty = width, height, camera, pretty
@@ -110,6 +110,10 @@ class MujocoGoalEnv(gym.Env):
         self._goal = None
         #: extra markers drawn at render time: list of (goal-space point, rgba)
         self._markers: list[tuple[np.ndarray, tuple]] = []
+
+    def _load_model(self, xml_file: str) -> mujoco.MjModel:
+        """Compile ``assets/<xml_file>``; a subclass may edit the model first (the ant's body variants)."""
+        return mujoco.MjModel.from_xml_path(str(ASSETS / xml_file))
 
     # -- to implement -------------------------------------------------------------------------
     def _get_state(self) -> np.ndarray:

@@ -15,15 +15,17 @@
      bends all four shins 1 rad below the horizontal: then, with the torso at z = 0.55, the feet
      are 0.55 - 0.55 sin(1) - 0.08 = 0.007 above the floor. Ankles may bend 0.5..1.25 rad; with
      no torque the ant settles at a torso height of about 0.50 (ankles near 0.87 rad), inside
-     the goal heights 0.45..0.55. Density 50 (7.5 kg in all: torso 3.3 kg) lets 15-16 N m motors
-     lift and swing the body; joint armature 0.5 and damping 1 keep the 0.02 s RK4 step stable.
+     the goal heights 0.45..0.55. Mass and contact follow HAC's published ant (the gym ant it builds
+     on): density 5 (0.91 kg in all), joint armature 1 and damping 1, friction "1 0.5 0.5" and
+     contact margin 0.01. ant_body_heavy.xml is the same body at density 50 (7.55 kg), armature 0.5
+     and MuJoCo's default friction and margin (AntReacherEnv(body="heavy")).
      Only the ant's geoms and the world's (floor, walls) collide, not the legs with each other. -->
 <mujoco>
   <default>
     <default class="ant">
-      <geom type="capsule" size="0.08" density="50" rgba="0.85 0.55 0.25 1"
-            contype="1" conaffinity="0" condim="3"/>
-      <joint type="hinge" armature="0.5" damping="1" limited="true"/>
+      <geom type="capsule" size="0.08" density="5" friction="1 0.5 0.5" margin="0.01"
+            rgba="0.85 0.55 0.25 1" contype="1" conaffinity="0" condim="3"/>
+      <joint type="hinge" armature="1" damping="1" limited="true"/>
     </default>
   </default>
   <worldbody>

@@ -1,0 +1,272 @@
+r"""Instruments that say *why* a goal-conditioned actor-critic run fails, and a reading of them.
+
+A sparse-reward run that stays at 0 success looks the same whatever broke. Four measurements,
+taken on a batch of the level's own replay buffer, tell the usual causes apart:
+
+=====================  ===========================================  =====================================
+instrument             definition (batch of B rows)                 what a bad value means
+=====================  ===========================================  =====================================
+``sat``                share of actor outputs with |u| > 3,         the actor sits on its bounds
+                       u = pre-tanh (``tanh(3) = 0.995``)           (bang-bang); dpi/du ~ 0 there
+``q_sens``             mean Q(s, pi(s, g), g) - Q(s, a_unif, g)     ~ 0: the critic ignores the action,
+                                                                    so the actor gets no direction
+``logit_out6``         share of bounded-critic logits beyond +-6    the sigmoid is flat: dQ/da ~ 0
+                       (``sigmoid(6) = 0.9975``)
+``r0_<kind>``          share of rows with r = 0, per transition     hindsight goals ~ 1: relabels are
+                       kind (ha hindsight action, hg hindsight      trivial (already reached), they
+                       goal, test subgoal test)                     teach nothing about moving
+``r0pos_<kind>``       the same on the subgoal's position dims      as above, for where the body is
+=====================  ===========================================  =====================================
+
+:func:`level_instruments` computes them for one learner (DDPG or SAC); :meth:`hrl_edu.hac.HAC.diagnostics`
+for every level of a hierarchy, and :func:`hrl_edu.train.train` writes them into ``metrics.csv`` at
+every evaluation. :func:`readings` turns one row into one line per level; ``hrl-edu diagnose RUN_DIR``
+prints them; :func:`plot_instruments` draws runs side by side.
+
+Everything here is pure: a batch in, numbers out; the generator is the caller's.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import torch
+
+#: |pre-tanh| above this counts as saturated (tanh(3) = 0.995)
+SAT_THRESHOLD = 3.0
+#: |logit| above this counts as a saturated sigmoid (sigmoid(6) = 0.9975)
+LOGIT_THRESHOLD = 6.0
+#: transition-kind codes of hrl_edu.hac (0, 1, 2) and their short names in the metrics
+KIND_NAMES = ("ha", "hg", "test")
+
+__all__ = [
+    "saturation",
+    "logit_summary",
+    "reward_zero_share",
+    "position_zero_share",
+    "level_instruments",
+    "readings",
+    "diagnose",
+    "plot_instruments",
+]
+
+
+def saturation(preact, threshold: float = SAT_THRESHOLD) -> float:
+    """Share of pre-tanh actor outputs with ``|u| > threshold`` (all rows and action dimensions).
+
+    >>> saturation(np.array([[0.0, 5.0], [-4.0, 1.0]]))
+    0.5
+    """
+    u = np.abs(np.asarray(preact, dtype=np.float64))
+    return float(np.mean(u > threshold)) if u.size else float("nan")
+
+
+def logit_summary(logits, threshold: float = LOGIT_THRESHOLD) -> dict[str, float]:
+    """``{"logit_out6": share beyond +-threshold, "logit_mean": mean}`` of a critic's pre-sigmoid logits.
+
+    >>> logit_summary(np.array([-10.0, 0.0, 2.0, 8.0]))
+    {'logit_out6': 0.5, 'logit_mean': 0.0}
+    """
+    x = np.asarray(logits, dtype=np.float64)
+    return {"logit_out6": float(np.mean(np.abs(x) > threshold)), "logit_mean": float(np.mean(x))}
+
+
+def reward_zero_share(reward, kind, prefix: str = "r0") -> dict[str, float]:
+    """Share of ``reward == 0`` rows per transition kind (codes 0, 1, 2 -> ``ha``, ``hg``, ``test``).
+
+    Kinds absent from the batch are left out.
+
+    >>> reward_zero_share(np.array([0.0, -1.0, 0.0, 0.0]), np.array([0, 0, 1, 1]))
+    {'r0_ha': 0.5, 'r0_hg': 1.0}
+    """
+    reward, kind = np.asarray(reward), np.asarray(kind)
+    out = {}
+    for code, name in enumerate(KIND_NAMES):
+        sel = kind == code
+        if sel.any():
+            out[f"{prefix}_{name}"] = float(np.mean(reward[sel] == 0.0))
+    return out
+
+
+def position_zero_share(achieved, goal, threshold, dims, kind) -> dict[str, float]:
+    """``reward_zero_share`` of the reward recomputed on the dimensions ``dims`` alone (e.g. x, y).
+
+    ``achieved`` and ``goal`` are ``(B, U)`` subgoals; a row counts as reached when every chosen
+    dimension is within its threshold.
+    """
+    dims = np.asarray(dims, np.int64)
+    a, g = np.asarray(achieved)[:, dims], np.asarray(goal)[:, dims]
+    reached = np.all(np.abs(a - g) < np.asarray(threshold)[dims], axis=-1)
+    return reward_zero_share(np.where(reached, 0.0, -1.0), kind, prefix="r0pos")
+
+
+def _actor_parts(learner, obs, goal):
+    """(pre-tanh u, greedy action) of a DDPG (deterministic actor) or SAC (Gaussian mean) learner."""
+    actor = learner.actor
+    if hasattr(learner, "q1"):  # SAC: the mean of the Gaussian is the greedy pre-activation
+        mean, _ = actor.preactivation(obs, goal)
+        return mean, torch.tanh(mean) * actor.half_range + actor.mid
+    u = actor.preactivation(obs, goal)
+    return u, actor.squash(u)
+
+
+def level_instruments(learner, batch: dict, rng: np.random.Generator, position=None) -> dict[str, float]:
+    """The instruments of one learner on one batch of its replay (see the module docstring).
+
+    ``batch``: ``obs (B, S)``, ``goal (B, G)``, ``action (B, A)``, ``reward (B,)``, ``kind (B,)``.
+    ``position``: optional ``(achieved_subgoal (B, U), threshold (U,), dims)`` for ``r0pos_*``.
+    ``rng`` draws the uniform random actions of ``q_sens``.
+    """
+    obs = torch.as_tensor(np.asarray(batch["obs"], np.float32))
+    goal = torch.as_tensor(np.asarray(batch["goal"], np.float32))
+    critic = learner.q1 if hasattr(learner, "q1") else learner.critic
+    low, high = learner.low, learner.high
+    uniform = torch.as_tensor(rng.uniform(low, high, size=(len(obs), low.size)).astype(np.float32))
+    with torch.no_grad():
+        u, pi = _actor_parts(learner, obs, goal)
+        q_pi = critic(obs, pi, goal)
+        q_rand = critic(obs, uniform, goal)
+        out = {
+            "sat": saturation(u.numpy()),
+            "q_pi": float(q_pi.mean()),
+            "q_sens": float((q_pi - q_rand).mean()),
+        }
+        if critic.q_bound is not None:
+            out.update(logit_summary(critic.logit(obs, pi, goal).numpy()))
+    if "kind" in batch:
+        out.update(reward_zero_share(batch["reward"], batch["kind"]))
+        if position is not None:
+            achieved, threshold, dims = position
+            out.update(position_zero_share(achieved, batch["goal"], threshold, dims, batch["kind"]))
+    return out
+
+
+# ------------------------------------------------------------------------------------------------
+# Reading a run
+# ------------------------------------------------------------------------------------------------
+
+
+def _levels(row: dict) -> list[int]:
+    return sorted({int(k[1 : k.index("_")]) for k in row if k[0] == "l" and k[1 : k.find("_")].isdigit()})
+
+
+def readings(row: dict, horizons: dict[int, float] | None = None) -> list[str]:
+    """One line per level reading its instruments in ``row`` (a metrics.csv row), worst symptom first.
+
+    ``horizons``: ``{level: H_i}``, to judge ``q_sens`` relative to the critic's range (default 1).
+    """
+    lines = []
+    levels = _levels(row)
+    for i in levels:
+        def get(key, i=i):
+            v = row.get(f"l{i}_{key}")
+            return None if v is None or (isinstance(v, float) and np.isnan(v)) else float(v)
+
+        H = (horizons or {}).get(i, 1.0)
+        problems = []
+        sat, sens, logits, hg = get("sat"), get("q_sens"), get("logit_out6"), get("r0_hg")
+        if sat is not None and sat > 0.5:
+            problems.append(f"saturated: {sat:.0%} of actions at the bound")
+        if sens is not None and abs(sens) < 0.01 * H:
+            problems.append(f"its critic ignores the action (Q(pi) - Q(random) = {sens:+.3f})")
+        if logits is not None and logits > 0.5:
+            problems.append(f"{logits:.0%} of its critic's logits beyond +-6 (flat sigmoid, dQ/da ~ 0)")
+        if hg is not None and hg > 0.8:
+            pos = get("r0pos_hg")
+            extra = f"; {pos:.0%} in position alone" if pos is not None else ""
+            problems.append(f"hindsight goals trivial: {hg:.0%} already reached{extra}")
+        above = get_above = row.get(f"l{i + 1}_subgoal_success")
+        if get_above is not None and not np.isnan(float(above)) and float(above) < 0.1:
+            problems.append(f"reaches {float(above):.0%} of level {i + 1}'s subgoals")
+        if problems:
+            lines.append(f"level {i}: " + "; ".join(problems))
+        else:
+            parts = [f"{k} {get(k):.2f}" for k in ("sat", "q_sens", "logit_out6", "r0_hg") if get(k) is not None]
+            lines.append(f"level {i}: no symptom (" + ", ".join(parts) + ")")
+    return lines
+
+
+INSTRUMENT_KEYS = ("sat", "q_sens", "q_pi", "logit_out6", "r0_ha", "r0_hg", "r0pos_hg", "r0_test")
+
+
+def diagnose(run_dir: str | Path) -> str:
+    """A text report of a run directory: the instruments at the first, middle and last evaluation, and the readings.
+
+    Raises ``FileNotFoundError`` / ``ValueError`` naming the directory when it has no metrics or no instruments.
+    """
+    from hrl_edu.train import read_metrics
+
+    run_dir = Path(run_dir)
+    if not (run_dir / "metrics.csv").exists():
+        raise FileNotFoundError(f"{run_dir} has no metrics.csv: not a run directory (hrl-edu train ... --out DIR makes one)")
+    rows = read_metrics(run_dir)
+    if not rows:
+        raise ValueError(f"{run_dir}/metrics.csv has no evaluation rows yet")
+    levels = _levels(rows[-1])
+    have = [k for k in INSTRUMENT_KEYS if any(f"l{i}_{k}" in rows[-1] for i in levels)]
+    if not have:
+        raise ValueError(
+            f"{run_dir}/metrics.csv has no instruments (l0_sat, l0_q_sens, ...): it was made by an older "
+            "hrl-edu or by an algorithm without HAC's levels"
+        )
+    horizons = _horizons(run_dir)
+    picks = sorted({0, len(rows) // 2, len(rows) - 1})
+    lines = [f"run {run_dir}: {len(rows)} evaluations, last at {int(rows[-1]['env_steps'])} env steps, "
+             f"greedy success {rows[-1].get('eval_success_rate', float('nan')):.2f}"]
+    header = f"{'env steps':>10} {'level':>5} " + " ".join(f"{k:>10}" for k in have + ["subgoal_hit"])
+    lines.append(header)
+    for r in (rows[p] for p in picks):
+        for i in levels:
+            vals = [r.get(f"l{i}_{k}", float("nan")) for k in have] + [r.get(f"l{i + 1}_subgoal_success", float("nan"))]
+            lines.append(f"{int(r['env_steps']):>10} {i:>5} " + " ".join(f"{float(v):>10.3f}" for v in vals))
+    lines.append("reading (last evaluation):")
+    lines += ["  " + line for line in readings(rows[-1], horizons)]
+    return "\n".join(lines)
+
+
+def _horizons(run_dir: Path) -> dict[int, float]:
+    import json
+
+    try:
+        cfg = json.loads((run_dir / "config.json").read_text())
+        scales = cfg["sections"]["hac"]["time_scales"]
+        return {i: float(h) for i, h in enumerate(scales)}
+    except (OSError, KeyError, TypeError, ValueError):
+        return {}
+
+
+def plot_instruments(runs: dict[str, str | Path], level: int = 0, keys=("eval_success_rate", "sat", "q_sens",
+                     "logit_out6", "r0_hg", "subgoal_hit"), axes=None):
+    """Curves of the instruments of several runs side by side: ``runs`` = {label: run_dir}. Returns the figure.
+
+    ``subgoal_hit`` is the share of level ``level + 1``'s subgoals that level ``level`` reached.
+    """
+    import matplotlib.pyplot as plt
+
+    from hrl_edu.train import read_metrics
+
+    if axes is None:
+        fig, axes = plt.subplots(1, len(keys), figsize=(3.1 * len(keys), 2.8), constrained_layout=True)
+    else:
+        fig = np.asarray(axes).flat[0].figure
+    titles = {
+        "eval_success_rate": "greedy success",
+        "sat": f"level {level}: share |u| > 3",
+        "q_sens": f"level {level}: Q(pi) - Q(random)",
+        "logit_out6": f"level {level}: logits beyond +-6",
+        "r0_hg": f"level {level}: hindsight goals met",
+        "subgoal_hit": f"level {level}: subgoals reached",
+    }
+    for label, run_dir in runs.items():
+        rows = read_metrics(run_dir)
+        x = np.array([r["env_steps"] for r in rows]) / 1000
+        for ax, key in zip(np.asarray(axes).flat, keys, strict=False):
+            col = key if key == "eval_success_rate" else (
+                f"l{level + 1}_subgoal_success" if key == "subgoal_hit" else f"l{level}_{key}")
+            y = np.array([r.get(col, np.nan) for r in rows], dtype=float)
+            ax.plot(x, y, label=label)
+            ax.set_title(titles.get(key, key), fontsize=9)
+            ax.set_xlabel("env steps (k)")
+    np.asarray(axes).flat[0].legend(fontsize=8)
+    return fig

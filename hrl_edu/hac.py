@@ -210,6 +210,10 @@ class HACConfig:
     """Goals per attempt for "hac" (Levy's num_replay_goals = 2: one uniform index plus the last)."""
     updates_per_episode: int = 40
     """Gradient updates per level after each training episode (Levy num_updates, CHAC n_train_batches: 40)."""
+    l0_updates_per_episode: int | None = None
+    """Level 0's updates per episode; None = ``updates_per_episode``. Level 0 stores ``prod(H[1:])`` times
+    more transitions per episode than the top level (the ant: 25x), so one count for all levels gives it
+    few updates per transition: 40 per 500-step episode is 0.08 updates per env step."""
     batch_size: int = 1024
     """Transitions per update, drawn uniformly from the level's buffer (Levy, CHAC: 1024)."""
     buffer_episodes: int = 500
@@ -293,6 +297,13 @@ class HACConfig:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
                 raise ValueError(f"{name} must be an int >= {low}; got {value!r}")
+        if self.l0_updates_per_episode is not None and (
+            isinstance(self.l0_updates_per_episode, bool) or not float(self.l0_updates_per_episode).is_integer()
+            or self.l0_updates_per_episode < 0
+        ):
+            raise ValueError(f"l0_updates_per_episode must be None or an int >= 0; got {self.l0_updates_per_episode!r}")
+        if self.l0_updates_per_episode is not None:
+            self.l0_updates_per_episode = int(self.l0_updates_per_episode)
         for name in ("atomic_noise", "subgoal_noise"):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0; got {getattr(self, name)!r}")
@@ -898,10 +909,13 @@ class HAC:
             ]
         for lvl, arrays in zip(self.levels, self._batch, strict=True):
             buf = lvl.buffer
-            if len(buf) <= cfg.min_buffer_size or len(buf) == 0 or cfg.updates_per_episode == 0:
+            n_updates = cfg.updates_per_episode
+            if lvl.index == 0 and cfg.l0_updates_per_episode is not None:
+                n_updates = cfg.l0_updates_per_episode
+            if len(buf) <= cfg.min_buffer_size or len(buf) == 0 or n_updates == 0:
                 continue
             sums: dict[str, float] = defaultdict(float)
-            for _ in range(cfg.updates_per_episode):
+            for _ in range(n_updates):
                 idx = buf.sample_indices(cfg.batch_size, self.rng)
                 for k, arr in arrays.items():
                     np.take(buf.data[k], idx, axis=0, out=arr)  # into the preallocated batch
@@ -911,7 +925,7 @@ class HAC:
                         sums[k] += v
                 for k, v in lvl.learner.update(batch).items():
                     sums[k] += v
-            out.update({f"l{lvl.index}_{k}": v / cfg.updates_per_episode for k, v in sums.items()})
+            out.update({f"l{lvl.index}_{k}": v / n_updates for k, v in sums.items()})
         self.n_updates += 1
         return out
 

@@ -214,3 +214,22 @@ def test_ant_variants():
         envs.make("hrl_edu/AntReacher-v0", body="light")
     with pytest.raises(ValueError, match="subgoal"):
         envs.make("hrl_edu/AntReacher-v0", subgoal="v")
+
+
+def test_l0_updates_per_episode_sets_level_zero_alone():
+    env = train.make_env("hrl_edu/PointFourRooms-v0")
+    cfg = hac.HACConfig(levels=2, time_scales=(5, 10), learning_starts_episodes=0, updates_per_episode=2,
+                        l0_updates_per_episode=7, batch_size=16, min_buffer_size=0)
+    agent = hac.HAC(env, cfg, DDPGConfig(), seed=0)
+    calls = {0: 0, 1: 0}
+    for lvl in agent.levels:
+        original = lvl.learner.update
+
+        def counted(batch, _i=lvl.index, _f=original):
+            calls[_i] += 1
+            return _f(batch)
+        lvl.learner.update = counted
+    agent.run_episode(env, train=True, seed=0)
+    assert calls == {0: 7, 1: 2}
+    with pytest.raises(ValueError, match="l0_updates_per_episode"):
+        hac.HACConfig(l0_updates_per_episode=-1)

@@ -24,11 +24,10 @@ from pathlib import Path
 
 import gymnasium as gym
 import mujoco
-import numpy as np
 import torch
 
 import hrl_edu  # noqa: F401  (registers the envs)
-from hrl_edu import hac, train
+from hrl_edu import train
 
 
 def env_rate(env_id: str, steps: int, **kwargs) -> dict:

@@ -106,6 +106,19 @@ def _parse_sets(pairs: list[str]) -> dict[str, str]:
     return out
 
 
+def _parse_env_kwargs(pairs: list[str]) -> dict:
+    """``KEY=VALUE`` pairs; VALUE is read as JSON (numbers, lists, true/false), else kept as a string."""
+    import json
+
+    out = {}
+    for key, value in _parse_sets(pairs).items():
+        try:
+            out[key] = json.loads(value)
+        except json.JSONDecodeError:
+            out[key] = value
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="hrl-edu", description="hierarchical RL, one idea per module")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -120,6 +133,8 @@ def main(argv: list[str] | None = None) -> int:
     tr.add_argument("--levels", type=int, default=None, help="hierarchy levels (hac and its variants)")
     tr.add_argument("--preset", default=None, help="named hyperparameter preset")
     tr.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config field")
+    tr.add_argument("--env-kwarg", action="append", default=[], metavar="KEY=VALUE",
+                    help="an argument of the env's constructor (VALUE in JSON, else a string), e.g. body=heavy")
     tr.add_argument("--resume", action="store_true", help="continue the run in --out")
     tr.add_argument("--quiet", action="store_true", help="no progress bar")
     ev = sub.add_parser("eval", help="evaluate a run directory greedily")
@@ -167,6 +182,7 @@ def main(argv: list[str] | None = None) -> int:
                 preset=args.preset,
                 resume=args.resume,
                 progress=not args.quiet,
+                env_kwargs=_parse_env_kwargs(args.env_kwarg),
             )
             return 0
         if args.command == "eval":

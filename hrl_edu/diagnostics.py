@@ -166,7 +166,7 @@ def readings(row: dict, horizons: dict[int, float] | None = None) -> list[str]:
         H = (horizons or {}).get(i, 1.0)
         problems = []
         sat, sens, logits, hg = get("sat"), get("q_sens"), get("logit_out6"), get("r0_hg")
-        if sat is not None and sat > 0.5:
+        if sat is not None and sat > 0.8:
             problems.append(f"saturated: {sat:.0%} of actions at the bound")
         if sens is not None and abs(sens) < 0.01 * H:
             problems.append(f"its critic ignores the action (Q(pi) - Q(random) = {sens:+.3f})")

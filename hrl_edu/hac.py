@@ -1134,7 +1134,10 @@ def _defaults(env: gym.Env, preset: str | None) -> dict:
         for section, values in PRESETS[preset].items():
             sections[section] = dataclasses.replace(sections[section], **values)
         task = env.spec.id.split("/")[-1] if getattr(env, "spec", None) else ""
-        task_values = TASK_PRESETS.get(task, {}).get(preset, {})
+        task_values = dict(TASK_PRESETS.get(task, {}).get(preset, {}))
+        for section in ("ddpg", "sac"):  # a task may set learner fields too: {"ddpg": {...}}
+            if section in task_values:
+                sections[section] = dataclasses.replace(sections[section], **task_values.pop(section))
         if task_values:
             sections["hac"] = dataclasses.replace(sections["hac"], **task_values)
     return sections

@@ -83,6 +83,91 @@ def bootstrap_diff_ci(a: Sequence[float], b: Sequence[float], n_boot: int = 10_0
     return float(lo), float(hi)
 
 
+def _betacf(a: float, b: float, x: float) -> float:
+    """Continued fraction of the regularised incomplete beta function (modified Lentz), for t_cdf."""
+    tiny, qab, qap, qam = 1e-300, a + b, a + 1.0, a - 1.0
+    c, d = 1.0, 1.0 - qab * x / qap
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    h = d
+    for m in range(1, 300):
+        m2 = 2 * m
+        for num in (m * (b - m) * x / ((qam + m2) * (a + m2)), -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2))):
+            d = 1.0 + num * d
+            d = 1.0 / (d if abs(d) > tiny else tiny)
+            c = 1.0 + num / c
+            c = c if abs(c) > tiny else tiny
+            h *= d * c
+        if abs(d * c - 1.0) < 1e-14:
+            break
+    return h
+
+
+def t_cdf(t: float, df: float) -> float:
+    """Student's t distribution function, through the regularised incomplete beta I_x(df/2, 1/2), x = df/(df+t^2).
+
+    >>> round(t_cdf(0.0, 3), 6), round(t_cdf(2.353363, 3), 4)
+    (0.5, 0.95)
+    """
+    if df <= 0:
+        raise ValueError(f"df must be > 0; got {df}")
+    x = df / (df + t * t)
+    a, b = df / 2.0, 0.5
+    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x)) if x < 1 else 0.0
+    ibeta = front * _betacf(a, b, x) / a if x < (a + 1) / (a + b + 2) else 1.0 - front * _betacf(b, a, 1 - x) / b
+    return 1.0 - 0.5 * ibeta if t > 0 else 0.5 * ibeta
+
+
+def t_quantile(p: float, df: float) -> float:
+    """The p-quantile of Student's t with ``df`` degrees of freedom (bisection on :func:`t_cdf`)."""
+    if not 0 < p < 1:
+        raise ValueError(f"p must be in (0, 1); got {p}")
+    lo, hi = -1e3, 1e3
+    for _ in range(200):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if t_cdf(mid, df) < p else (lo, mid)
+    return (lo + hi) / 2
+
+
+def welch_diff_ci(a: Sequence[float], b: Sequence[float], level: float = 0.95) -> tuple[float, float]:
+    r"""Welch's t interval of ``mean(a) - mean(b)`` for two independent groups with unequal variances.
+
+    .. math::
+
+        \bar a - \bar b \pm t_{1-\alpha/2,\,\nu}\,\sqrt{s_a^2/n_a + s_b^2/n_b},\qquad
+        \nu = \frac{(s_a^2/n_a + s_b^2/n_b)^2}{\frac{(s_a^2/n_a)^2}{n_a-1} + \frac{(s_b^2/n_b)^2}{n_b-1}}
+
+    Unlike a percentile bootstrap it keeps its nominal coverage with few seeds when the values are near normal
+    (``tests/test_stats_coverage.py`` measures both on synthetic data). Fewer than two values in a group:
+    (nan, nan); both groups constant: (d, d).
+    """
+    if not 0 < level < 1:
+        raise ValueError(f"level must be in (0, 1); got {level}")
+    x, y = (np.asarray(v, dtype=float).ravel() for v in (a, b))
+    x, y = x[~np.isnan(x)], y[~np.isnan(y)]
+    if len(x) < 2 or len(y) < 2:
+        return float("nan"), float("nan")
+    d = float(x.mean() - y.mean())
+    va, vb = x.var(ddof=1) / len(x), y.var(ddof=1) / len(y)
+    se2 = va + vb
+    if se2 == 0:
+        return d, d
+    nu = se2**2 / ((va**2 / (len(x) - 1) if va else 0.0) + (vb**2 / (len(y) - 1) if vb else 0.0))
+    half = t_quantile(1 - (1 - level) / 2, nu) * math.sqrt(se2)
+    return d - half, d + half
+
+
+def verdict(interval: tuple[float, float], better: str = "better", worse: str = "worse") -> str:
+    """``better`` if the interval of a difference lies above 0, ``worse`` if below, else ``"inconclusive"``."""
+    lo, hi = interval
+    if not (np.isfinite(lo) and np.isfinite(hi)):
+        return "inconclusive"
+    if lo > 0:
+        return better
+    if hi < 0:
+        return worse
+    return "inconclusive"
+
+
 def steps_to_threshold(xs: Sequence[float], ys: Sequence[float], thr: float = 0.9) -> float:
     """The first ``xs[i]`` with ``ys[i] >= thr`` (xs in increasing order); NaN if ``ys`` never gets there."""
     xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)

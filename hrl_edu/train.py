@@ -335,7 +335,9 @@ def _parse_value(text: str, default, hint):
         parts = [p for p in text.replace("(", "").replace(")", "").split(",") if p.strip()]
         elem = default[0] if isinstance(default, tuple) and default else (0 if "int" in hint_s else 0.0)
         return tuple(type(elem)(float(p)) if isinstance(elem, int) else type(elem)(p) for p in parts)
-    if isinstance(default, int) or hint_s in ("int", "<class 'int'>"):
+    if isinstance(default, int) or hint_s in ("int", "<class 'int'>") or hint_s.replace(" ", "") in (
+        "int|None", "typing.Optional[int]", "Optional[int]"
+    ):
         value = float(text)
         if value != int(value):
             raise ValueError(f"expected an integer, got {text!r}")
@@ -593,7 +595,7 @@ def train(
                     "env_kwargs": env_kwargs,
                     "hrl_edu_version": _version(),
                     "commit": git_commit(),
-                    "command": _command_line(algo, env_id, train_cfg, overrides, preset),
+                    "command": _command_line(algo, env_id, train_cfg, overrides, preset, env_kwargs),
                 },
                 indent=2,
             )
@@ -676,10 +678,12 @@ def _version() -> str:
     return __version__
 
 
-def _command_line(algo, env_id, cfg: TrainConfig, overrides, preset) -> str:
+def _command_line(algo, env_id, cfg: TrainConfig, overrides, preset, env_kwargs=None) -> str:
     parts = ["hrl-edu", "train", algo, env_id, "--steps", str(cfg.total_steps), "--seed", str(cfg.seed)]
     if preset:
         parts += ["--preset", preset]
+    for k, v in (env_kwargs or {}).items():
+        parts += ["--env-kwarg", f"{k}={json.dumps(v, separators=(',', ':'))}"]
     for k, v in (overrides or {}).items():
         parts += ["--set", f"{k}={v}"]
     return " ".join(parts)

@@ -14,4 +14,3 @@ configs:
   - {ddpg.normalise_inputs: true}
   - {ddpg.normalise_inputs: true, ddpg.action_l2: 1.0, ddpg.action_penalty: preactivation}
   - {ddpg.normalise_inputs: true, ddpg.q_slack: 0.05, clip_target: false}
-  - {learner: sac, sac.hidden: [64, 64, 64], sac.normalise_inputs: true}

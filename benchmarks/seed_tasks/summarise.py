@@ -1,0 +1,112 @@
+"""Summarise the seed-task sweeps in data/seed_tasks into data/seed_tasks/README.md and one plot per sweep.
+
+    python benchmarks/seed_tasks/summarise.py            # after the sweeps of benchmarks/seed_tasks/*.yaml
+
+For every sweep directory (one with a manifest.json): per config, the greedy success of each seed at its last
+evaluation, the best evaluation, the first env steps at which the task's target was met, and the reading of
+the instruments (hrl_edu.diagnostics) at the last evaluation of the first seed. Curves: greedy success per
+seed, one colour per config (data/seed_tasks/<sweep>.png). The README records the commands and the commits.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+DATA = ROOT / "data" / "seed_tasks"
+SPECS = ROOT / "benchmarks" / "seed_tasks"
+#: task -> (success target, seeds that must meet it) from the targets in the README
+TARGETS = {"ant_level0": (0.5, 2), "ant_reacher": (0.8, 2), "ant_four_rooms": (0.5, 2), "causal": (0.5, 2),
+           "push": (0.5, 2)}
+
+
+def _label(config: dict) -> str:
+    return ", ".join(f"{k}={v}" for k, v in config.items()) or "(the spec's shared settings)"
+
+
+def summarise_sweep(sweep: Path) -> tuple[list[str], Path | None]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from hrl_edu import diagnostics
+    from hrl_edu.train import read_metrics
+
+    manifest = json.loads((sweep / "manifest.json").read_text())
+    target, need = TARGETS.get(sweep.name, (0.5, 2))
+    groups: dict[str, list[dict]] = {}
+    for run in manifest["runs"]:
+        groups.setdefault(_label(run["config"]), []).append(run)
+    spec = manifest["spec"]
+    lines = [f"### `{sweep.name}`: {spec['algo']} on {spec['env']}, {spec['steps']:,} env steps per run", ""]
+    spec_file = SPECS / f"{sweep.name}.yaml"
+    if spec_file.exists():
+        lines.append(f"`hrl-edu sweep benchmarks/seed_tasks/{sweep.name}.yaml --out data/seed_tasks/{sweep.name}` "
+                     f"(sweep commit `{manifest.get('commit', '?')}`; each run's config.json has its own command "
+                     "and commit).")
+        lines.append("")
+    lines += [f"Target: greedy success >= {target} on the 20 evaluation goals in >= {need} seeds.", "",
+              "| config | seeds done | last evaluation per seed | best per seed | steps to target per seed | met | instruments at the end (first seed) |",
+              "| --- | --- | --- | --- | --- | --- | --- |"]
+    fig, ax = plt.subplots(figsize=(6.5, 3.4), constrained_layout=True)
+    for colour, (label, runs) in zip(plt.cm.tab10.colors, groups.items(), strict=False):
+        last, best, reach, reading = [], [], [], ""
+        done = 0
+        for run in runs:
+            d = sweep / run["name"]
+            if not (d / "metrics.csv").exists():
+                continue
+            rows = read_metrics(d)
+            if not rows:
+                continue
+            done += run["status"] == "done"
+            s = np.array([r["eval_success_rate"] for r in rows])
+            x = np.array([r["env_steps"] for r in rows])
+            last.append(f"{s[-1]:.2f}")
+            best.append(f"{s.max():.2f}")
+            hit = np.flatnonzero(s >= target)
+            reach.append(f"{x[hit[0]] / 1000:.0f}k" if hit.size else "-")
+            ax.plot(x / 1000, s, color=colour, alpha=0.8, label=label if len(last) == 1 else None)
+            if not reading:
+                reading = " / ".join(diagnostics.readings(rows[-1]))
+        met = sum(r != "-" for r in reach)
+        lines.append(f"| {label} | {done}/{len(runs)} | {' '.join(last)} | {' '.join(best)} | {' '.join(reach)} | "
+                     f"{met}/{len(runs)} | {reading} |")
+    ax.axhline(target, color="grey", ls=":", lw=1)
+    ax.set(xlabel="env steps (k)", ylabel="greedy success", ylim=(-0.03, 1.03), title=sweep.name)
+    ax.legend(fontsize=7, loc="upper left")
+    png = DATA / f"{sweep.name}.png"
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    lines += ["", f"![{sweep.name}]({png.name})", ""]
+    return lines, png
+
+
+def main() -> int:
+    from hrl_edu.train import git_commit
+
+    sweeps = sorted(p.parent for p in DATA.glob("*/manifest.json"))
+    if not sweeps:
+        print(f"no sweeps in {DATA}", file=sys.stderr)
+        return 1
+    out = ["# The seed papers' tasks: runs, targets and instruments", "",
+           "Made by `python benchmarks/seed_tasks/summarise.py` at commit "
+           f"`{git_commit()}` on {time.strftime('%Y-%m-%d', time.gmtime())}, from the sweeps below. "
+           "Greedy success is measured on 20 fixed evaluation goals (seeds 10000-10019) at every evaluation. "
+           "The instrument columns are explained in `hrl_edu/diagnostics.py` and tutorial 09.", ""]
+    for sweep in sweeps:
+        lines, _ = summarise_sweep(sweep)
+        out += lines
+    (DATA / "README.md").write_text("\n".join(out) + "\n")
+    print(f"wrote {DATA / 'README.md'} ({len(sweeps)} sweeps)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

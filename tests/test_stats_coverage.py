@@ -1,0 +1,37 @@
+"""Intervals for claims over seeds: does a nominal 95% interval cover the true difference 95% of the time?"""
+
+import numpy as np
+import pytest
+
+from hrl_edu import report
+
+
+def test_t_quantiles_match_tables():
+    assert report.t_quantile(0.975, 2) == pytest.approx(4.3027, abs=1e-3)
+    assert report.t_quantile(0.975, 4) == pytest.approx(2.7764, abs=1e-3)
+    assert report.t_quantile(0.95, 10) == pytest.approx(1.8125, abs=1e-3)
+    assert report.t_cdf(0.0, 7) == pytest.approx(0.5)
+
+
+@pytest.mark.parametrize("n", [3, 5])
+def test_welch_interval_covers_at_its_nominal_level_the_bootstrap_does_not(n):
+    rng = np.random.default_rng(0)
+    trials, true_diff = 1000, 0.2
+    welch = boot = 0
+    for _ in range(trials):
+        a = rng.normal(0.5 + true_diff, 0.15, n)
+        b = rng.normal(0.5, 0.3, n)  # unequal spreads: Welch's case
+        lo, hi = report.welch_diff_ci(a, b)
+        welch += lo <= true_diff <= hi
+        lo, hi = report.bootstrap_diff_ci(a, b, n_boot=400, seed=int(rng.integers(1 << 30)))
+        boot += lo <= true_diff <= hi
+    assert 0.93 <= welch / trials <= 0.975, welch / trials
+    assert boot / trials < 0.92, boot / trials  # why the bootstrap is not used for claims with few seeds
+
+
+def test_verdict_says_inconclusive_when_the_interval_spans_zero():
+    assert report.verdict((0.1, 0.4)) == "better"
+    assert report.verdict((-0.4, -0.1)) == "worse"
+    assert report.verdict((-0.1, 0.4)) == "inconclusive"
+    assert report.verdict((float("nan"), float("nan"))) == "inconclusive"
+    assert report.welch_diff_ci([1.0], [0.0, 1.0]) != report.welch_diff_ci([1.0], [0.0, 1.0])  # nan: one seed

@@ -172,7 +172,7 @@ def readings(row: dict, horizons: dict[int, float] | None = None) -> list[str]:
             problems.append(f"its critic ignores the action (Q(pi) - Q(random) = {sens:+.3f})")
         if logits is not None and logits > 0.5:
             problems.append(f"{logits:.0%} of its critic's logits beyond +-6 (flat sigmoid, dQ/da ~ 0)")
-        if hg is not None and hg > 0.8:
+        if hg is not None and hg > 0.9:
             pos = get("r0pos_hg")
             extra = f"; {pos:.0%} in position alone" if pos is not None else ""
             problems.append(f"hindsight goals trivial: {hg:.0%} already reached{extra}")

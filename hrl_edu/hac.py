@@ -239,6 +239,13 @@ class HACConfig:
     The noise fields apply to DDPG; SAC explores by sampling its policy."""
     gamma: float = 0.98
     """Discount at every level (Levy's and CHAC's critics: 0.98)."""
+    subgoal_radius: float | None = None
+    """None = HAC: a subgoal may be anywhere in the subgoal space. R > 0: every level above 0 has its subgoal
+    moved into the box of half-width R around the current state's position (the env's
+    ``subgoal_position_dims``, or every dimension when it names none) before it is handed down and stored.
+    Why: an untrained top level proposes points across the arena, level 0 (H_0 actions) cannot reach
+    them, and its critic learns that nothing it does matters (q_sens ~ 0); the greedy ant then stands
+    still. R keeps the proposals within level 0's reach while it learns to walk."""
     l0_goal_horizon: int = 0
     """Where level 0's hindsight goals come from (below the top level only). 0 = HAC: the achieved
     subgoals of the same attempt (at most H_0 steps ahead). N > 0 = the next N primitive steps of the
@@ -304,6 +311,11 @@ class HACConfig:
             raise ValueError(f"l0_updates_per_episode must be None or an int >= 0; got {self.l0_updates_per_episode!r}")
         if self.l0_updates_per_episode is not None:
             self.l0_updates_per_episode = int(self.l0_updates_per_episode)
+        if self.subgoal_radius is not None:
+            r = float(self.subgoal_radius)
+            if not (math.isfinite(r) and r > 0):
+                raise ValueError(f"subgoal_radius must be None or a finite number > 0; got {self.subgoal_radius!r}")
+            self.subgoal_radius = r
         for name in ("atomic_noise", "subgoal_noise"):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0; got {getattr(self, name)!r}")
@@ -690,6 +702,8 @@ class HAC:
             if self._training:
                 lvl.s[k] = self._state  # copy s now: some envs update their observation arrays in place
             action = self._propose(lvl, goal, explore)  # L6
+            if i > 0 and cfg.subgoal_radius is not None:
+                action = self._near_subgoal(action)
             if i > 0:
                 start = self._sub  # where the attempt starts, in the subgoal space (for relative subgoals)
                 test = testing or (self._training and self.rng.random() < cfg.subgoal_test_prob)  # L8
@@ -743,6 +757,14 @@ class HAC:
         dims = getattr(u, "subgoal_position_dims", None)
         self._position_dims = None if dims is None else np.asarray(dims, np.int64)
         return low, high, thr, u.project_to_subgoal
+
+    def _near_subgoal(self, action: np.ndarray) -> np.ndarray:
+        """``action`` moved into the box of half-width ``subgoal_radius`` around the current subgoal-space state."""
+        r = self.config.subgoal_radius
+        dims = self._position_dims if self._position_dims is not None else np.arange(self.sub_dim)
+        out = np.array(action, dtype=np.float32)
+        out[dims] = np.clip(out[dims], self._sub[dims] - r, self._sub[dims] + r)
+        return np.clip(out, self.sub_low, self.sub_high).astype(np.float32)
 
     def _propose(self, lvl: _Level, goal: np.ndarray, explore: bool) -> np.ndarray:
         """Level ``lvl``'s action for ``goal`` at the current state (Alg. 1 L6)."""

@@ -227,6 +227,21 @@ class FlatAgent:
     def act(self, obs: dict, explore: bool = False) -> np.ndarray:
         return self.learner.act(obs["observation"], obs["desired_goal"], explore=explore)
 
+    def diagnostics(self, n: int = 1024) -> dict[str, float]:
+        """The learner's instruments (:mod:`hrl_edu.diagnostics`) on one HER batch, as ``l0_*``: rows with
+        the episode's own goal count as kind ``ha``, relabelled ones as ``hg``. Its own generator: the run
+        is unchanged."""
+        from hrl_edu import diagnostics as diag
+
+        if len(self.buffer) == 0:
+            return {}
+        rng = np.random.default_rng(12345 + self.env_steps)
+        batch = her.sample_her_batch(self.buffer, n, self.reward_fn, rng, strategy=self.loop.her_strategy,
+                                     n_sampled_goal=self.loop.n_sampled_goal,
+                                     terminate_on_success=self.terminate_on_success)
+        batch["kind"] = np.asarray(batch["her_mask"], np.int8)
+        return {f"l0_{k}": v for k, v in diag.level_instruments(self.learner, batch, rng).items()}
+
     # checkpoint.pt holds weights and optimisers; resume.pt the buffer and random states
     def state_dict(self) -> dict:
         return {"learner": self.learner.state_dict()}

@@ -205,6 +205,10 @@ def test_ant_variants():
     np.testing.assert_array_equal(xy.project_to_subgoal(s), s[:, :2])
     assert xy.subgoal_low.shape == (2,) and xy.subgoal_position_dims == (0, 1)
     assert hacb.subgoal_position_dims == (0, 1, 2)
+    hacb.reset(seed=0)
+    assert hacb.upright() == pytest.approx(1.0)
+    hacb.data.qpos[3:7] = [0.0, 1.0, 0.0, 0.0]  # rotated 180 degrees about x: on its back
+    assert hacb.upright() == pytest.approx(-1.0)
     near = envs.make("hrl_edu/AntReacher-v0", goal_distance=(1.0, 2.0))
     for seed in range(10):
         obs, _ = near.reset(seed=seed)
@@ -233,3 +237,22 @@ def test_l0_updates_per_episode_sets_level_zero_alone():
     assert calls == {0: 7, 1: 2}
     with pytest.raises(ValueError, match="l0_updates_per_episode"):
         hac.HACConfig(l0_updates_per_episode=-1)
+
+
+def test_subgoal_radius_keeps_proposals_near_the_current_position():
+    env = train.make_env("hrl_edu/AntReacher-v0", body="heavy", subgoal="xyz_v")
+    cfg = hac.HACConfig(levels=2, time_scales=(2, 40), subgoal_radius=1.5)
+    agent = hac.HAC(env, cfg, DDPGConfig(), seed=0)
+    seen = []
+    original = agent._lower_goal
+
+    def spy(level, action, start):
+        seen.append((np.array(action), np.array(start)))
+        return original(level, action, start)
+    agent._lower_goal = spy
+    agent.run_episode(env, train=True, seed=0, update=False)
+    for action, start in seen:
+        assert np.all(np.abs(action[:3] - start[:3]) <= 1.5 + 1e-5)  # x, y, z: the position dims
+    assert any(np.abs(a[3:] - s[3:]).max() > 1.5 for a, s in seen)  # velocities are not held to the box
+    with pytest.raises(ValueError, match="subgoal_radius"):
+        hac.HACConfig(subgoal_radius=0)

@@ -150,6 +150,15 @@ class _AntEnv(MujocoGoalEnv):
         v = np.clip(s[..., self.nq : self.nq + 2], -SUBGOAL_V_MAX, SUBGOAL_V_MAX)
         return np.concatenate([s[..., :2], z, v], axis=-1)
 
+    def upright(self) -> float:
+        """z of the torso's up axis: 1 upright, < 0 upside down (from the quaternion qpos[3:7]).
+
+        TRAP: nothing in the HAC tasks ends an episode or resets the ant when it flips, and a flipped ant
+        cannot turn back over. The light (HAC) body flips under random torques (measured in tutorial 09),
+        the heavy one did not in the same test."""
+        _, x, y, _ = self.data.qpos[3:7]
+        return float(1.0 - 2.0 * (x * x + y * y))
+
     def goal_to_xyz(self, goal):
         """An end goal or a subgoal is drawn at its (x, y, z): the first three coordinates."""
         return np.asarray(goal, dtype=np.float64)[:3].copy()

@@ -240,12 +240,14 @@ class HACConfig:
     gamma: float = 0.98
     """Discount at every level (Levy's and CHAC's critics: 0.98)."""
     subgoal_radius: float | None = None
-    """None = HAC: a subgoal may be anywhere in the subgoal space. R > 0: every level above 0 has its subgoal
-    moved into the box of half-width R around the current state's position (the env's
-    ``subgoal_position_dims``, or every dimension when it names none) before it is handed down and stored.
-    Why: an untrained top level proposes points across the arena, level 0 (H_0 actions) cannot reach
-    them, and its critic learns that nothing it does matters (q_sens ~ 0); the greedy ant then stands
-    still. R keeps the proposals within level 0's reach while it learns to walk."""
+    """None = HAC: absolute subgoals anywhere in the subgoal space. R > 0: *relative* subgoals on the position
+    dimensions (the env's ``subgoal_position_dims``, else every dimension), as in HIRO (Nachum et al. 2018):
+    a level above 0 outputs an offset in [-R, R] from where its attempt starts, level i-1 gets start + offset,
+    and the hindsight action is the achieved offset (clipped to +-R). Other dimensions stay absolute.
+    Why: an untrained top level proposes points across the arena (and its noise, 0.2 of the half-range, is
+    2.35 m on the ant's 11.75 m box), level 0 cannot reach them in H_0 actions, and its critic learns that
+    nothing it does matters; the greedy ant then stands still. Offsets keep proposals, random ones included,
+    spread over what level 0 can reach. Not used by hac-reg / rchac, which have their own offsets."""
     l0_goal_horizon: int = 0
     """Where level 0's hindsight goals come from (below the top level only). 0 = HAC: the achieved
     subgoals of the same attempt (at most H_0 steps ahead). N > 0 = the next N primitive steps of the
@@ -604,6 +606,9 @@ class HAC:
         for i, H in enumerate(cfg.time_scales):
             goal_dim = self.goal_dim if i == top else self.sub_dim
             low, high = (self.action_low, self.action_high) if i == 0 else (self.sub_low, self.sub_high)
+            if i > 0 and cfg.subgoal_radius is not None:  # offsets on the position dims: [-R, R]
+                low, high = low.copy(), high.copy()
+                low[self._rel_dims()], high[self._rel_dims()] = -cfg.subgoal_radius, cfg.subgoal_radius
             overrides = {"q_bound": float(H), "gamma": cfg.gamma, "clip_target": cfg.clip_target}
             if cfg.learner == "ddpg":
                 overrides["noise_std"] = cfg.atomic_noise if i == 0 else cfg.subgoal_noise
@@ -702,8 +707,6 @@ class HAC:
             if self._training:
                 lvl.s[k] = self._state  # copy s now: some envs update their observation arrays in place
             action = self._propose(lvl, goal, explore)  # L6
-            if i > 0 and cfg.subgoal_radius is not None:
-                action = self._near_subgoal(action)
             if i > 0:
                 start = self._sub  # where the attempt starts, in the subgoal space (for relative subgoals)
                 test = testing or (self._training and self.rng.random() < cfg.subgoal_test_prob)  # L8
@@ -758,25 +761,33 @@ class HAC:
         self._position_dims = None if dims is None else np.asarray(dims, np.int64)
         return low, high, thr, u.project_to_subgoal
 
-    def _near_subgoal(self, action: np.ndarray) -> np.ndarray:
-        """``action`` moved into the box of half-width ``subgoal_radius`` around the current subgoal-space state."""
-        r = self.config.subgoal_radius
-        dims = self._position_dims if self._position_dims is not None else np.arange(self.sub_dim)
-        out = np.array(action, dtype=np.float32)
-        out[dims] = np.clip(out[dims], self._sub[dims] - r, self._sub[dims] + r)
-        return np.clip(out, self.sub_low, self.sub_high).astype(np.float32)
-
     def _propose(self, lvl: _Level, goal: np.ndarray, explore: bool) -> np.ndarray:
         """Level ``lvl``'s action for ``goal`` at the current state (Alg. 1 L6)."""
         return lvl.learner.act(self._state, goal, explore)
 
+    def _rel_dims(self) -> np.ndarray:
+        """Subgoal dimensions that are offsets when ``subgoal_radius`` is set: the positions, else all."""
+        return self._position_dims if self._position_dims is not None else np.arange(self.sub_dim)
+
     def _lower_goal(self, level: int, action: np.ndarray, start: np.ndarray) -> np.ndarray:
-        """The goal level ``level - 1`` receives for ``action``: the absolute subgoal itself (HAC)."""
-        return action
+        """The goal level ``level - 1`` receives for ``action``: the absolute subgoal itself (HAC), or with
+        ``subgoal_radius`` the start plus the offset on the position dimensions."""
+        if self.config.subgoal_radius is None:
+            return action
+        goal = np.array(action, dtype=np.float32)
+        d = self._rel_dims()
+        goal[d] = start[d] + action[d]
+        return np.clip(goal, self.sub_low, self.sub_high).astype(np.float32)
 
     def _achieved_action(self, level: int, start: np.ndarray) -> np.ndarray:
-        """The action of ``level`` that would have led where the level below went (hindsight action): project_to_subgoal(s')."""
-        return self._sub
+        """The action of ``level`` that would have led where the level below went (hindsight action):
+        project_to_subgoal(s'), or its offset from the start with ``subgoal_radius`` (clipped to +-R)."""
+        if self.config.subgoal_radius is None:
+            return self._sub
+        a = np.array(self._sub, dtype=np.float32)
+        d, r = self._rel_dims(), self.config.subgoal_radius
+        a[d] = np.clip(self._sub[d] - start[d], -r, r)
+        return a
 
     def _step_env(self, action: np.ndarray) -> None:
         """Execute a primitive action and recompute which level's goal is reached at the new state."""

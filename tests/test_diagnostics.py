@@ -239,20 +239,27 @@ def test_l0_updates_per_episode_sets_level_zero_alone():
         hac.HACConfig(l0_updates_per_episode=-1)
 
 
-def test_subgoal_radius_keeps_proposals_near_the_current_position():
+def test_subgoal_radius_makes_subgoals_relative_offsets_on_the_position_dims():
     env = train.make_env("hrl_edu/AntReacher-v0", body="heavy", subgoal="xyz_v")
     cfg = hac.HACConfig(levels=2, time_scales=(2, 40), subgoal_radius=1.5)
     agent = hac.HAC(env, cfg, DDPGConfig(), seed=0)
+    top = agent.levels[1].learner
+    np.testing.assert_allclose(top.low, [-1.5, -1.5, -1.5, -3.0, -3.0])  # x, y, z offsets; velocities absolute
     seen = []
     original = agent._lower_goal
 
     def spy(level, action, start):
-        seen.append((np.array(action), np.array(start)))
-        return original(level, action, start)
+        goal = original(level, action, start)
+        seen.append((np.array(action), np.array(start), goal))
+        return goal
     agent._lower_goal = spy
-    agent.run_episode(env, train=True, seed=0, update=False)
-    for action, start in seen:
-        assert np.all(np.abs(action[:3] - start[:3]) <= 1.5 + 1e-5)  # x, y, z: the position dims
-    assert any(np.abs(a[3:] - s[3:]).max() > 1.5 for a, s in seen)  # velocities are not held to the box
+    levels = hac.episode_transitions(agent, env, seed=0)
+    for action, start, goal in seen:
+        np.testing.assert_allclose(goal[:3], np.clip(start[:3] + action[:3], env.unwrapped.subgoal_low[:3],
+                                                     env.unwrapped.subgoal_high[:3]), atol=1e-5)
+        np.testing.assert_allclose(goal[3:], action[3:])
+    # hindsight actions at level 1 are offsets too: inside [-R, R] on the position dims
+    ha = levels[1]["action"][levels[1]["kind"] == "hindsight_action"]
+    assert np.all(np.abs(ha[:, :3]) <= 1.5 + 1e-6)
     with pytest.raises(ValueError, match="subgoal_radius"):
         hac.HACConfig(subgoal_radius=0)

@@ -373,8 +373,9 @@ def run_job(job: dict) -> dict:
     try:
         from hrl_edu import train
 
-        if job["mode"] == "resume":
-            train.train(job["algo"], job["env"], steps=job["steps"], out=out, resume=True, progress=False)
+        if job["mode"] in ("resume", "warm"):
+            train.train(job["algo"], job["env"], steps=job["steps"], out=out,
+                        resume=True if job["mode"] == "resume" else "warm", progress=False)
         else:
             train.train(job["algo"], job["env"], steps=job["steps"], seed=job["seed"], out=out,
                         overrides=job["overrides"], preset=job["preset"], env_kwargs=job["env_kwargs"],
@@ -391,7 +392,9 @@ def run_job(job: dict) -> dict:
 
 def run_state(run_dir: Path, steps: int) -> tuple[str, int]:
     """``(state, env_steps)`` of a run directory: ``done`` (trained to ``steps``), ``resume`` (has resume.pt),
-    ``restart`` (something there but nothing to continue from) or ``fresh`` (nothing there)."""
+    ``warm`` (a checkpoint and metrics at the same step but no resume.pt, as in a fresh clone: continued
+    with empty replay buffers, see :func:`hrl_edu.train.train`), ``restart`` (something there but nothing
+    to continue from) or ``fresh`` (nothing there)."""
     from hrl_edu import train
 
     metrics, ckpt, res, cfg = (run_dir / n for n in ("metrics.csv", "checkpoint.pt", "resume.pt", "config.json"))
@@ -406,6 +409,8 @@ def run_state(run_dir: Path, steps: int) -> tuple[str, int]:
         return "done", last
     if res.exists() and cfg.exists():
         return "resume", last
+    if last > 0 and cfg.exists() and ckpt.exists() and _checkpoint_steps(ckpt) == last:
+        return "warm", last  # a clone: checkpoint and metrics, no replay buffers (kept out of git)
     if any(p.exists() for p in (metrics, ckpt, res, cfg)):
         return "restart", last
     return "fresh", 0
@@ -767,7 +772,7 @@ def _run(spec: Spec, out: Path, jobs: list[Job], backend: str, workers: int | No
                 mode = state  # fresh | resume | restart
                 rec = records[job.name]
                 rec.update(status="running", started=_now(), attempts=rec.get("attempts", 0) + 1,
-                           resumed_from=last if mode == "resume" else None, error=None)
+                           resumed_from=last if mode in ("resume", "warm") else None, error=None)
                 handle = be.submit({"out": str(out / job.name), "algo": spec.algo, "env": spec.env,
                                     "steps": spec.steps, "seed": job.seed, "overrides": job.overrides,
                                     "env_kwargs": spec.env_kwargs, "preset": spec.preset, "mode": mode})

@@ -548,14 +548,24 @@ def train(
     """Train ``algo`` on ``env_id`` into the run directory ``out`` and return its path.
 
     ``overrides`` are ``--set`` pairs (strings, typed by the config field). ``resume=True``
-    continues the run found in ``out`` (its config wins; ``steps`` may extend it);
+    continues the run found in ``out`` exactly (its config wins; ``steps`` may extend it).
+    ``resume="warm"`` continues a run that has no ``resume.pt`` (replay buffers are too large to ship
+    in git, so a clone has only ``checkpoint.pt``): weights, optimisers and counters from the checkpoint,
+    *empty* replay buffers, a fresh env stream. Not exact; ``config.json`` records each warm restart.
     ``overwrite=True`` deletes a run already in ``out`` first (tutorials re-run cells).
     """
     out = Path(out)
     spec = _algo(algo)
     env_kwargs = dict(env_kwargs or {})
+    warm = resume == "warm"
+    if resume not in (False, True, "warm"):
+        raise ValueError(f"resume must be False, True or 'warm'; got {resume!r}")
+    if warm:
+        for name in ("config.json", "checkpoint.pt", "metrics.csv"):
+            if not (out / name).exists():
+                raise FileNotFoundError(f"warm resume: {out} has no {name} to continue from")
     if resume:
-        if not (out / "resume.pt").exists():
+        if not warm and not (out / "resume.pt").exists():
             raise FileNotFoundError(f"--resume: {out} has no resume.pt to continue from")
         data = json.loads((out / "config.json").read_text())
         train_cfg = TrainConfig(**data["train"])
@@ -590,7 +600,25 @@ def train(
     wall_before = 0.0
     next_eval = train_cfg.eval_every
     first_seed: int | None = train_cfg.seed
-    if resume:
+    if warm:
+        ckpt = torch.load(out / "checkpoint.pt", map_location="cpu", weights_only=False)
+        agent.load_state_dict(ckpt["agent"])
+        env_steps = int(ckpt["env_steps"])
+        rows = [r for r in _read_rows(out) if r["env_steps"] <= env_steps]
+        if not rows or int(rows[-1]["env_steps"]) != env_steps:
+            raise ValueError(f"warm resume: {out}/checkpoint.pt is at {env_steps} env steps but metrics.csv "
+                             "has no row there; the run cannot be continued")
+        episodes, wall_before = int(rows[-1]["episodes"]), float(rows[-1]["wall_s"])
+        next_eval = train_cfg.eval_every * (env_steps // train_cfg.eval_every + 1)
+        for name, value in (("env_steps", env_steps), ("train_episodes", episodes)):
+            if hasattr(agent, name):  # counters the agent keeps (HAC: learning_starts_episodes)
+                setattr(agent, name, value)
+        first_seed = train_cfg.seed + 1_000_003 * (episodes + 1)  # a fresh env stream, seeded
+        data = json.loads((out / "config.json").read_text())
+        data.setdefault("warm_restarts", []).append(
+            {"env_steps": env_steps, "commit": git_commit(), "note": "replay buffers started empty"})
+        (out / "config.json").write_text(json.dumps(data, indent=2))
+    elif resume:
         ckpt = torch.load(out / "checkpoint.pt", map_location="cpu", weights_only=False)
         res = torch.load(out / "resume.pt", map_location="cpu", weights_only=False)
         agent.load_state_dict(ckpt["agent"])

@@ -1,5 +1,7 @@
 """The run instruments (hrl_edu.diagnostics) and the fixes they motivated, on tiny deterministic inputs."""
 
+import json
+
 import numpy as np
 import pytest
 import torch
@@ -263,3 +265,24 @@ def test_subgoal_radius_makes_subgoals_relative_offsets_on_the_position_dims():
     assert np.all(np.abs(ha[:, :3]) <= 1.5 + 1e-6)
     with pytest.raises(ValueError, match="subgoal_radius"):
         hac.HACConfig(subgoal_radius=0)
+
+
+def test_warm_resume_continues_a_run_that_lost_its_replay_buffers(tmp_path):
+    from hrl_edu import sweep
+
+    kw = dict(overrides={"time_scales": "5,10", "eval_every": "300", "eval_episodes": "2",
+                         "learning_starts_episodes": "0", "updates_per_episode": "2", "batch_size": "32"},
+              progress=False)
+    out = train.train("hac", "hrl_edu/PointFourRooms-v0", steps=600, out=tmp_path / "run", **kw)
+    (out / "resume.pt").unlink()  # what a clone has: no replay buffers
+    assert sweep.run_state(out, 1200)[0] == "warm"
+    with pytest.raises(FileNotFoundError, match="resume.pt"):
+        train.train("hac", "hrl_edu/PointFourRooms-v0", steps=1200, out=out, resume=True, progress=False)
+    before = train.load_run(out).agent.levels[0].learner.actor.net[0].weight.clone()
+    train.train("hac", "hrl_edu/PointFourRooms-v0", steps=1200, out=out, resume="warm", progress=False)
+    rows = train.read_metrics(out)
+    assert rows[0]["env_steps"] <= 600 < rows[-1]["env_steps"] >= 1200
+    cfg = json.loads((out / "config.json").read_text())
+    assert cfg["warm_restarts"][0]["env_steps"] == int(rows[1]["env_steps"]) or cfg["warm_restarts"][0]["env_steps"] <= 600
+    after = train.load_run(out).agent.levels[0].learner.actor.net[0].weight
+    assert not torch.equal(before, after)  # it went on learning from the loaded weights

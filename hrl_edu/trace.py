@@ -60,7 +60,9 @@ def greedy_trace(agent, env: gym.Env, seed: int | None = None,
     def on_lower_goal(level, action, start):
         close_attempt()
         goal = lower_goal(level, action, start)
-        attempts.append({"subgoal": np.asarray(action, np.float64).copy(),
+        # "subgoal" is the point level 0 is sent to (for relative subgoals: start + offset), "action" what
+        # the top level output
+        attempts.append({"subgoal": np.asarray(goal, np.float64).copy(), "action": np.asarray(action, np.float64).copy(),
                          "start": np.asarray(start, np.float64).copy(), "first_step": counter["steps"],
                          "goal_for_level0": np.asarray(goal).copy()})
         return goal

@@ -154,7 +154,9 @@ def _levels(row: dict) -> list[int]:
 def readings(row: dict, horizons: dict[int, float] | None = None) -> list[str]:
     """One line per level reading its instruments in ``row`` (a metrics.csv row), worst symptom first.
 
-    ``horizons``: ``{level: H_i}``, to judge ``q_sens`` relative to the critic's range (default 1).
+    ``horizons``: ``{level: H_i}`` (kept for callers; the thresholds below are absolute: a random action
+    instead of the policy's costs about one step's reward, -1, whatever H is, so ``q_sens`` < 0.05 means
+    the critic barely tells them apart).
     """
     lines = []
     levels = _levels(row)
@@ -168,7 +170,7 @@ def readings(row: dict, horizons: dict[int, float] | None = None) -> list[str]:
         sat, sens, logits, hg = get("sat"), get("q_sens"), get("logit_out6"), get("r0_hg")
         if sat is not None and sat > 0.8:
             problems.append(f"saturated: {sat:.0%} of actions at the bound")
-        if sens is not None and abs(sens) < 0.01 * H:
+        if sens is not None and abs(sens) < 0.05:  # < 1/20 of one step's reward: the action hardly matters
             problems.append(f"its critic ignores the action (Q(pi) - Q(random) = {sens:+.3f})")
         if logits is not None and logits > 0.5:
             problems.append(f"{logits:.0%} of its critic's logits beyond +-6 (flat sigmoid, dQ/da ~ 0)")

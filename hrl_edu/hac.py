@@ -1117,9 +1117,13 @@ TASK_PRESETS: dict[str, dict[str, dict]] = {
                  "atomic_noise": 0.2, "subgoal_noise": 0.2, "random_action_prob": 0.3},
         "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
         # (20, 25): 20 primitive steps per subgoal, 25 subgoals = the 500-step episode. 100 updates of 256
-        # per episode (0.2 per env step), the earlier try's setting. Measured (data/runs/learn_ant_s0): NOT
-        # learned, greedy success 0 at all 18 evaluations up to 180k steps; level 0 never reaches a subgoal
-        # (its torques saturate at +-1 and the ant stands still; tutorial 04).
+        # per episode (0.2 per env step), the earlier try's setting. Measured (data/runs/learn_ant_s0, heavy
+        # body, raw inputs): NOT learned, greedy success 0 at all 18 evaluations up to 180k steps; level 0
+        # never reaches a subgoal (its torques saturate at +-1 and the ant stands still; tutorial 04).
+        # The set-up that learns is not a preset, because two of its settings are the env's:
+        # benchmarks/seed_tasks/ant_reacher.yaml (--env-kwarg body=heavy --env-kwarg subgoal=xy, with
+        # ddpg.normalise_inputs, time_scales 50,10, subgoal_radius 2, l0_goal_horizon 100,
+        # l0_updates_per_episode 200; each setting's measured effect in its comments and tutorial 09).
         "tuned": {"time_scales": (20, 25), "updates_per_episode": 100},
     },
     "AntFourRooms-v0": {
@@ -1143,9 +1147,12 @@ TASK_PRESETS: dict[str, dict[str, dict]] = {
         # (10, 5): 10 rod moves of <= 0.05 reach a subgoal 0.5 away (the goal area's diagonal is 0.57); 5
         # subgoals fill the 50-step episode (button first, then the goal). 20 updates of 256 per 50-step
         # episode (0.4 updates per env step; UR5's 300 per 600 is 0.5), the earlier try's setting. Measured
-        # (data/runs/learn_causal_s0): NOT learned, greedy success 0-0.05 up to 100k steps; level 0 reaches 0.95
-        # of its subgoals but the top level proposes the caged goal, never the button (tutorial 04).
-        "tuned": {"time_scales": (10, 5), "updates_per_episode": 20},
+        # (data/runs/learn_causal_s0, raw inputs): NOT learned, greedy success 0-0.05 up to 100k steps; level 0
+        # reaches 0.95 of its subgoals but the top level proposes the caged goal, never the button.
+        # ddpg.normalise_inputs: the rod, goal and button positions vary by +-0.2 around (0.92, 0.25), so raw
+        # inputs are nearly constant to the networks. Measured (data/seed_tasks/causal, 60k steps, 3 seeds
+        # each, benchmarks/seed_tasks/causal.yaml): see data/seed_tasks/README.md.
+        "tuned": {"time_scales": (10, 5), "updates_per_episode": 20, "ddpg": {"normalise_inputs": True}},
     },
     "GoalPendulum-v0": {
         "levy": {"levels": 2, "time_scales": (32, 32), "atomic_noise": 0.1, "subgoal_noise": 0.1,

@@ -726,7 +726,8 @@ def _command_line(algo, env_id, cfg: TrainConfig, overrides, preset, env_kwargs=
     if preset:
         parts += ["--preset", preset]
     for k, v in (env_kwargs or {}).items():
-        parts += ["--env-kwarg", f"{k}={json.dumps(v, separators=(',', ':'))}"]
+        text = v if isinstance(v, str) and v.strip() == v and v else json.dumps(v, separators=(",", ":"))
+        parts += ["--env-kwarg", f"{k}={text}"]
     for k, v in (overrides or {}).items():
         parts += ["--set", f"{k}={v}"]
     return " ".join(parts)

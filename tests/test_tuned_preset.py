@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -31,6 +32,7 @@ def test_tuned_preset_values(task, scales, updates, noise):
     assert (h.levels, h.time_scales, h.updates_per_episode, h.batch_size) == (2, scales, updates, 256)
     assert (h.atomic_noise, h.subgoal_noise) == noise
     assert s["ddpg"].use_target_networks  # kept from hrl-edu's default, unlike levy / chac
+    assert s["ddpg"].normalise_inputs == (task == "CausalDependency-v0")  # measured to matter there
     env.close()
 
 
@@ -47,7 +49,14 @@ def test_shipped_runs_used_the_tuned_preset(entry):
         data = json.loads((DATA / rel / "config.json").read_text())
         assert data["preset"] == "tuned" and "--preset tuned" in command
         env = train_mod.make_env(data["train"]["env_id"])
-        want = json.loads(json.dumps(train_mod._sections_to_json(spec.defaults(env, "tuned"))))  # tuples -> lists
+        tuned = spec.defaults(env, "tuned")
+        want = json.loads(json.dumps(train_mod._sections_to_json(tuned)))  # tuples -> lists
         env.close()
-        assert data["sections"] == want, f"{rel}: config differs from the tuned preset"
+        for section, fields in want.items():
+            got = data["sections"][section]
+            fresh = json.loads(json.dumps(dataclasses.asdict(type(tuned[section])())))
+            for key, value in fields.items():
+                # a field added after the run was made must sit at its default in the preset
+                expected = got[key] if key in got else fresh[key]
+                assert value == expected, f"{rel}: {section}.{key} is {expected!r} in the run, {value!r} in tuned"
         assert data["train"]["total_steps"] == entry["env_steps"]

@@ -137,6 +137,7 @@ from hrl_edu import her, render
 from hrl_edu import train as _train
 from hrl_edu.ddpg import DDPG, DDPGConfig
 from hrl_edu.envs.base import success_reward
+from hrl_edu.envs.contract import contract
 from hrl_edu.replay import EpisodeReplay
 from hrl_edu.sac import SAC, SACConfig
 
@@ -494,9 +495,9 @@ class HAC:
     Parameters
     ----------
     env:
-        A goal env (dict observation, vectorised ``compute_reward``). With 2+ levels its
-        ``unwrapped`` must have ``subgoal_low``, ``subgoal_high``, ``subgoal_threshold`` and
-        ``project_to_subgoal(state)``.
+        A goal env (dict observation, vectorised ``compute_reward``). With 2+ levels its contract
+        (read through its wrappers: :func:`hrl_edu.envs.contract`) must have ``subgoal_low``,
+        ``subgoal_high``, ``subgoal_threshold`` and ``project_to_subgoal(state)``.
     config:
         A :class:`HACConfig`.
     learner_config:
@@ -533,7 +534,7 @@ class HAC:
         self.action_low = np.asarray(env.action_space.low, np.float32)
         self.action_high = np.asarray(env.action_space.high, np.float32)
         self.action_dtype = env.action_space.dtype
-        u = env.unwrapped
+        u = contract(env)  # read through the wrappers: an adapter may supply the contract
         top = cfg.levels - 1
         if cfg.levels > 1:
             self.sub_low, self.sub_high, self.sub_threshold, self.project = self._subgoal_space(u)
@@ -896,7 +897,7 @@ def episode_transitions(
 
 def _check_subgoal_space(u, obs_dim: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The env's subgoal bounds and threshold, checked; ValueError naming what is wrong."""
-    name = type(u).__name__
+    name = getattr(u, "label", type(u).__name__)
     missing = [
         a
         for a in ("subgoal_low", "subgoal_high", "subgoal_threshold", "project_to_subgoal")
@@ -906,7 +907,8 @@ def _check_subgoal_space(u, obs_dim: int) -> tuple[np.ndarray, np.ndarray, np.nd
         raise ValueError(
             f"HAC with 2+ levels needs the env to define a subgoal space: {name} lacks {missing} "
             "(subgoal_low, subgoal_high, subgoal_threshold arrays of one shape (U,), and "
-            "project_to_subgoal(state) -> (U,)); or use levels=1"
+            "project_to_subgoal(state) -> (U,)); wrap a gymnasium goal env in hrl_edu.envs.GoalEnvAdapter, "
+            "or use levels=1"
         )
     low = np.asarray(u.subgoal_low, np.float32)
     high = np.asarray(u.subgoal_high, np.float32)

@@ -45,6 +45,7 @@ from gymnasium import spaces
 
 from hrl_edu import her
 from hrl_edu.ddpg import DDPG, DDPGConfig
+from hrl_edu.envs.contract import contract
 from hrl_edu.replay import EpisodeReplay, goal_fields
 from hrl_edu.sac import SAC, SACConfig
 
@@ -128,9 +129,13 @@ def check_goal_env(env: gym.Env) -> None:
         )
     if not isinstance(env.action_space, spaces.Box):
         raise ValueError(f"continuous learners need a Box action space; got {env.action_space}")
-    if not hasattr(env.unwrapped, "compute_reward"):
-        raise ValueError("the env has no compute_reward(achieved_goal, desired_goal, info): HER cannot relabel")
-    her.check_vectorised_reward(env.unwrapped.compute_reward, space["desired_goal"].shape[0])
+    c = contract(env)
+    if not hasattr(c, "compute_reward"):
+        raise ValueError(
+            f"{c.label} has no compute_reward(achieved_goal, desired_goal, info) in its wrapper chain: HER cannot "
+            "relabel (hrl_edu.envs.GoalEnvAdapter adds one to a goal env that has it under another layer)"
+        )
+    her.check_vectorised_reward(c.compute_reward, space["desired_goal"].shape[0])
 
 
 def _dims(env: gym.Env) -> tuple[int, int, int]:
@@ -157,9 +162,9 @@ class FlatAgent:
         self.learner = learner_cls(obs_dim, goal_dim, self.low, self.high, learner_cfg, seed=seed)
         self.buffer = EpisodeReplay(loop.buffer_size, goal_fields(obs_dim, goal_dim, act_dim))
         self.rng = np.random.default_rng(seed + 1)  # random warm-up actions and batch sampling
-        self.reward_fn = env.unwrapped.compute_reward
+        self.reward_fn = contract(env).compute_reward  # through the wrappers: an adapter may convert it
         # relabelled terminals follow the task's rule (goal envs here do not end on success by default)
-        self.terminate_on_success = bool(getattr(env.unwrapped, "terminate_on_success", False))
+        self.terminate_on_success = bool(getattr(contract(env), "terminate_on_success", False))
         self.action_dtype = env.action_space.dtype
         self.env_steps = 0
 
@@ -695,7 +700,7 @@ def evaluate_run(run_dir: str | Path, episodes: int = 20, seed: int = 12345, vid
         frames = []
         for i in range(video_episodes):
             def grab(markers, _env=env):
-                _env.unwrapped.set_markers(markers)
+                contract(_env).set_markers(markers)
                 frames.append(_env.render())
 
             run.agent.run_episode(env, train=False, seed=seed + i, on_step=grab)

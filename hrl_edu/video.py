@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+from hrl_edu.envs.contract import contract
+
 _FFMPEG: str | None = None
 
 
@@ -82,7 +84,7 @@ def record_episode(
     the way a hierarchy shows each level's current subgoal. ``env`` must be made with
     ``render_mode="rgb_array"``. The summary holds ``steps``, ``return`` and ``is_success``.
     """
-    base = env.unwrapped
+    base = contract(env)  # set_markers may live in a wrapper (hrl_edu.envs.GoalEnvAdapter)
     obs, info = env.reset(seed=seed)
     frames, total, steps = [], 0.0, 0
     done = False

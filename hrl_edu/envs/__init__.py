@@ -3,7 +3,10 @@
 >>> import gymnasium as gym, hrl_edu
 >>> env = gym.make("hrl_edu/PointFourRooms-v0", render_mode="rgb_array")
 
-:func:`make` is ``gymnasium.make`` with a clearer error for an unknown id.
+:func:`make` is ``gymnasium.make`` with a clearer error for an unknown id, and with gymnasium-robotics
+tasks (``PointMaze_UMaze-v3``, ``AntMaze_UMaze-v5``, ``FetchReach-v4``, ...) registered on demand and
+wrapped in :class:`GoalEnvAdapter`. The learners read the contract with :func:`contract`, which walks
+the wrapper chain.
 """
 
 from __future__ import annotations
@@ -12,7 +15,10 @@ import difflib
 
 import gymnasium as gym
 
+from hrl_edu.envs import robotics
+from hrl_edu.envs.adapter import GoalEnvAdapter
 from hrl_edu.envs.base import MujocoGoalEnv, success_reward
+from hrl_edu.envs.contract import contract, wrapper_chain
 
 #: modules of this package that define ``SPECS = {name: (entry point, max_episode_steps)}``
 _FAMILIES = ("point", "ant", "ur5", "causal", "arm", "pendulum")
@@ -49,20 +55,35 @@ def env_ids() -> list[str]:
     return [f"hrl_edu/{name}" for name in ENV_SPECS]
 
 
-def make(env_id: str, **kwargs) -> gym.Env:
-    """``gymnasium.make`` that accepts ``Name-v0`` or ``hrl_edu/Name-v0`` and names the allowed ids."""
+def make(env_id: str, adapter: dict | None = None, **kwargs) -> gym.Env:
+    """``gymnasium.make`` that accepts ``Name-v0`` or ``hrl_edu/Name-v0`` and names the allowed ids.
+
+    A gymnasium-robotics id (registered here on first use when the package is installed) comes back
+    wrapped in :class:`GoalEnvAdapter`; ``adapter`` holds that adapter's keyword arguments (e.g.
+    ``{"subgoal_threshold": 0.3}``), the other keyword arguments go to ``gymnasium.make``.
+    """
     if env_id in ENV_SPECS:
         env_id = f"hrl_edu/{env_id}"
+    if env_id not in gym.registry and robotics.available():
+        robotics.register()
     if env_id not in gym.registry:
         close = difflib.get_close_matches(env_id, env_ids() + list(gym.registry), n=3)
         hint = f" Did you mean {', '.join(close)}?" if close else ""
+        extra = "" if robotics.available() else (
+            " gymnasium-robotics ids (PointMaze_UMaze-v3, FetchReach-v4, ...) need pip install -e \".[robotics]\"."
+        )
         raise ValueError(
             f"unknown env id {env_id!r}.{hint} hrl-edu envs: {', '.join(env_ids())}; "
-            "any registered gymnasium id with a dict goal observation also works."
+            f"any registered gymnasium id with a dict goal observation also works.{extra}"
         )
+    if robotics.available() and "gymnasium_robotics" in str(gym.spec(env_id).entry_point):
+        robotics.register()  # the Fetch fix, also for an id registered before hrl_edu was imported
+        return GoalEnvAdapter(gym.make(env_id, **kwargs), **(adapter or {}))
+    if adapter is not None:
+        return GoalEnvAdapter(gym.make(env_id, **kwargs), **adapter)
     return gym.make(env_id, **kwargs)
 
 
 _register()
 
-__all__ = ["MujocoGoalEnv", "success_reward", "make", "env_ids", "ENV_SPECS"]
+__all__ = ["MujocoGoalEnv", "GoalEnvAdapter", "contract", "wrapper_chain", "success_reward", "make", "env_ids", "ENV_SPECS"]

@@ -193,14 +193,19 @@ class GoalEnvAdapter(gym.Wrapper):
         far = ag + 1e3  # no sparse task counts a goal a thousand units away as reached
         hit = float(np.asarray(self._env_reward(ag, ag, info)))
         miss = float(np.asarray(self._env_reward(ag, far, info)))
-        if (hit, miss) == (1.0, 0.0):
+        # a sparse reward takes only these two values in between too (a dense one, e.g. exp(-d), does not)
+        offsets = np.geomspace(1e-3, 1e2, 16)[:, None] * np.ones_like(ag)
+        between = np.unique(np.asarray(self._env_reward(np.broadcast_to(ag, offsets.shape), ag + offsets, info)))
+        two_valued = set(between.tolist()) <= {hit, miss}
+        if two_valued and (hit, miss) == (1.0, 0.0):
             return -1.0
-        if (hit, miss) == (0.0, -1.0):
+        if two_valued and (hit, miss) == (0.0, -1.0):
             return 0.0
+        seen = sorted({hit, miss, *between.tolist()})
         raise ValueError(
-            f"{self._label}: compute_reward gives {hit} at the goal and {miss} far from it; the adapter "
-            "converts sparse rewards, either 1 (reached) / 0 (not) or 0 / -1. A dense reward cannot be "
-            "converted: make the task sparse (gymnasium-robotics: reward_type='sparse')"
+            f"{self._label}: compute_reward takes the values {seen[:6]}{' ...' if len(seen) > 6 else ''} (at the goal "
+            f"{hit}, far from it {miss}); the adapter converts sparse rewards, either 1 (reached) / 0 (not) or "
+            "0 / -1. A dense reward cannot be converted: make the task sparse (gymnasium-robotics: reward_type='sparse')"
         )
 
     def _bisect_threshold(self, ag, info) -> float:

@@ -2,19 +2,30 @@
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
-STAMP  := $(VENV)/.hrl-edu-installed
 PORT   ?= 8888
+# Two installs. The tutorials need the package and gymnasium-robotics (tutorial 10 adapts its maze); the
+# test suite adds pytest & co and Ray (the sweep's Ray backend). `make test` installs what `make lab` needs.
+LAB_STAMP   := $(VENV)/.hrl-edu-lab
+STAMP       := $(VENV)/.hrl-edu-installed
+LAB_EXTRAS  ?= robotics
+TEST_EXTRAS ?= dev,robotics,ray
 
 .PHONY: lab test test-fast demo bench strip lint doctor clean
 
-$(STAMP): pyproject.toml constraints.txt
-	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+$(VENV)/bin/python:
+	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -c constraints.txt -e ".[dev,ray]"
-	@touch $(STAMP)
+
+$(LAB_STAMP): pyproject.toml constraints.txt | $(VENV)/bin/python
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e ".[$(LAB_EXTRAS)]"
+	@touch $(LAB_STAMP)
+
+$(STAMP): pyproject.toml constraints.txt | $(VENV)/bin/python
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e ".[$(TEST_EXTRAS)]"
+	@touch $(STAMP) $(LAB_STAMP)
 
 ## lab: open the tutorials in JupyterLab (the main job)
-lab: $(STAMP)
+lab: $(LAB_STAMP)
 	$(BIN)/jupyter lab --notebook-dir=tutorials --port=$(PORT) $(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS)
 
 ## test: the whole suite, notebooks and slow learning checks included, at the smoke budget
@@ -25,15 +36,15 @@ test: $(STAMP)
 test-fast: $(STAMP)
 	HRL_EDU_BUDGET=smoke $(BIN)/python -m pytest -m "not slow" --ignore=tests/test_notebooks.py
 
-doctor: $(STAMP)
+doctor: $(LAB_STAMP)
 	$(BIN)/hrl-edu doctor
 
 ## bench: speed benchmarks (env steps/s, render frames/s)
-bench: $(STAMP)
+bench: $(LAB_STAMP)
 	$(BIN)/python benchmarks/bench_env.py
 
 ## strip: remove outputs from the tutorials before committing
-strip: $(STAMP)
+strip: $(LAB_STAMP)
 	$(BIN)/python tools/strip_notebooks.py tutorials/*.ipynb
 
 lint: $(STAMP)

@@ -75,6 +75,18 @@ class TrainConfig:
     torch_threads: int = 1
     """torch intra-op threads. Small MLPs are fastest on one thread; it also keeps runs reproducible."""
 
+    def __post_init__(self):
+        # zero or negative counts would train nothing, evaluate nothing, or (eval_every) never leave the loop
+        for name, what in (("total_steps", "env steps of training"), ("eval_every", "env steps between evaluations"),
+                           ("eval_episodes", "episodes per evaluation"), ("torch_threads", "torch threads")):
+            check_positive(name, getattr(self, name), what)
+
+
+def check_positive(name: str, value, what: str) -> None:
+    """ValueError naming ``name``, its value and what is allowed unless ``value`` is an int >= 1."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ValueError(f"{name} must be an integer >= 1 ({what}); got {value!r}")
+
 
 @dataclass
 class OffPolicyConfig:
@@ -339,15 +351,30 @@ def _parse_value(text: str, default, hint):
     if isinstance(default, tuple) or "tuple" in hint_s:
         parts = [p for p in text.replace("(", "").replace(")", "").split(",") if p.strip()]
         elem = default[0] if isinstance(default, tuple) and default else (0 if "int" in hint_s else 0.0)
-        return tuple(type(elem)(float(p)) if isinstance(elem, int) else type(elem)(p) for p in parts)
+        kind = "int" if isinstance(elem, int) else type(elem).__name__
+        try:
+            return tuple(_to_int(p) if isinstance(elem, int) else type(elem)(p) for p in parts)
+        except ValueError:
+            raise ValueError(f"expected comma-separated {kind} values (the field is a tuple of {kind}), got {text!r}") from None
     if isinstance(default, int) or hint_s in ("int", "<class 'int'>"):
-        value = float(text)
-        if value != int(value):
-            raise ValueError(f"expected an integer, got {text!r}")
-        return int(value)
+        try:
+            return _to_int(text)
+        except ValueError:
+            raise ValueError(f"expected an integer (the field is an int), got {text!r}") from None
     if isinstance(default, float) or "float" in hint_s:
-        return float(text)
+        try:
+            return float(text)
+        except ValueError:
+            raise ValueError(f"expected a number (the field is a float), got {text!r}") from None
     return text
+
+
+def _to_int(text: str) -> int:
+    """``"64"``, ``"1e4"`` -> int; ValueError for anything that is not a whole finite number."""
+    value = float(text)  # accepts 1e4, which int() alone would not
+    if not np.isfinite(value) or value != int(value):
+        raise ValueError(text)
+    return int(value)
 
 
 def apply_overrides(sections: dict, train_cfg: TrainConfig, overrides: dict[str, str]) -> None:
@@ -382,6 +409,7 @@ def apply_overrides(sections: dict, train_cfg: TrainConfig, overrides: dict[str,
 
 def evaluate(agent, env: gym.Env, episodes: int, seed: int) -> dict[str, float]:
     """Greedy episodes seeded ``seed + i``; success = ``info["is_success"]`` at the last step."""
+    check_positive("episodes", episodes, "evaluation episodes")
     succ, rets, lens = [], [], []
     for i in range(episodes):
         s = agent.run_episode(env, train=False, seed=seed + i)
@@ -551,16 +579,19 @@ def train(
             raise ValueError(f"--resume: {out} was trained with {train_cfg.algo!r}, not {algo!r}")
         env_kwargs = data.get("env_kwargs", {})
         preset = data.get("preset")
+        if steps is not None:
+            check_positive("steps", steps, "env steps of training")
+            train_cfg.total_steps = steps
         env = make_env(train_cfg.env_id, **env_kwargs)
         sections = _sections_from_json(spec, env, data["sections"], preset)
-        if steps is not None:
-            train_cfg.total_steps = steps
     else:
         if overwrite and out.exists():
             for name in ("config.json", "metrics.csv", "checkpoint.pt", "resume.pt"):
                 (out / name).unlink(missing_ok=True)
         if (out / "checkpoint.pt").exists() or (out / "metrics.csv").exists():
             raise FileExistsError(f"{out} already holds a run; pass --resume to continue it or choose another --out")
+        if steps is not None:
+            check_positive("steps", steps, "env steps of training")
         env = make_env(env_id, **env_kwargs)
         train_cfg = TrainConfig(algo=algo, env_id=env.spec.id if env.spec else env_id, seed=seed, **spec.train_defaults)
         train_cfg.total_steps = steps if steps is not None else spec.default_steps
@@ -691,6 +722,8 @@ def _command_line(algo, env_id, cfg: TrainConfig, overrides, preset) -> str:
 def evaluate_run(run_dir: str | Path, episodes: int = 20, seed: int = 12345, video: str | Path | None = None,
                  video_episodes: int = 1) -> dict:
     """Load a run from its directory and evaluate it greedily; optionally write an mp4 of the first episodes."""
+    check_positive("episodes", episodes, "evaluation episodes")
+    check_positive("video_episodes", video_episodes, "episodes in the video")
     run = load_run(run_dir)
     env = run.make_env(render_mode="rgb_array") if video else run.make_env()
     result = evaluate(run.agent, env, episodes, seed)

@@ -103,7 +103,7 @@ def test_contract_reads_the_outermost_definition_through_the_wrappers():
 def test_contract_names_what_is_missing_and_the_adapter():
     env, _ = _toy()
     with pytest.raises(AttributeError, match=r"ToyGoalEnv \(in TimeLimit\) has no 'subgoal_low'.*GoalEnvAdapter"):
-        contract(env).subgoal_low
+        _ = contract(env).subgoal_low
     assert not hasattr(contract(env), "project_to_subgoal") and hasattr(contract(env), "compute_reward")
     with pytest.raises(ValueError, match=r"ToyGoalEnv \(in TimeLimit\) lacks \['subgoal_low'.*GoalEnvAdapter"):
         HAC(env, HACConfig(levels=2))
@@ -120,7 +120,7 @@ def test_toy_rewards_and_success_are_converted_exactly():
     r_ad, i_ad, o_ad = _rollout(adapted, seed=4, steps=20)
     assert np.array_equal(r_ad, r_raw - 1.0) and set(np.unique(r_ad)) <= {-1.0, 0.0}
     assert [i["is_success"] for i in i_ad] == [float(i["success"]) for i in i_raw]
-    for r, o in zip(r_ad, o_ad[1:]):  # the stepped reward is compute_reward of what the step reached
+    for r, o in zip(r_ad, o_ad[1:], strict=True):  # the stepped reward is compute_reward of what the step reached
         assert r == adapted.compute_reward(o["achieved_goal"], o["desired_goal"], None)
     rng = np.random.default_rng(0)
     ag, dg = rng.uniform(-1, 1, (2, 50, 2)), rng.uniform(-1, 1, (2, 50, 2))
@@ -263,13 +263,12 @@ def test_the_fetch_fix_is_what_makes_fetch_load():
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert res.stdout.strip().splitlines()[-1] == "ASSERTION", res.stdout + res.stderr
     assert robotics.fix_joint_type_comparison()
-    from gymnasium_robotics.utils import mujoco_utils
-
     import mujoco
+    from gymnasium_robotics.utils import mujoco_utils
 
     assert mujoco_utils.mujoco.mjtJoint.mjJNT_HINGE == int(mujoco.mjtJoint.mjJNT_HINGE)
     assert mujoco_utils.mujoco.mj_step is mujoco.mj_step  # everything else is the real module
-    assert mujoco.mjtJoint.mjJNT_HINGE is not int(mujoco.mjtJoint.mjJNT_HINGE)  # mujoco itself untouched
+    assert isinstance(mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint)  # mujoco itself is untouched
 
 
 @needs_robotics

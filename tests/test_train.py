@@ -110,6 +110,47 @@ def test_bad_set_value(tmp_path):
         train.train("sac-her", "PointReach-v0", out=tmp_path / "x", overrides={"her_strategy": "past"})
 
 
+def test_set_value_of_the_wrong_type_names_the_type(tmp_path):
+    for key, value, kind in (("batch_size", "banana", "int"), ("lr", "fast", "float"), ("hidden", "a,b", "int")):
+        with pytest.raises(ValueError, match=rf"--set {key}={value}: expected .*the field is (an? |a tuple of ){kind}"):
+            train.train("sac-her", "PointReach-v0", out=tmp_path / "x", overrides={key: value})
+
+
+@pytest.mark.parametrize("steps", [-5, 0])
+def test_zero_or_negative_steps_are_refused(tmp_path, steps):
+    with pytest.raises(ValueError, match=rf"steps must be an integer >= 1 \(env steps of training\); got {steps}"):
+        train.train("sac-her", "PointReach-v0", steps=steps, out=tmp_path / "x")
+    assert not (tmp_path / "x").exists()
+
+
+@pytest.mark.parametrize("key", ["eval_every", "eval_episodes", "total_steps"])
+@pytest.mark.parametrize("value", ["0", "-3"])
+def test_zero_or_negative_schedule_settings_are_refused(tmp_path, key, value):
+    # eval_every=0 used to spin forever in the loop's schedule update
+    with pytest.raises(ValueError, match=rf"--set {key}={value}: {key} must be an integer >= 1 .*got {value}"):
+        train.train("sac-her", "PointReach-v0", steps=10, out=tmp_path / "x", overrides={key: value})
+
+
+def test_evaluation_needs_at_least_one_episode(tmp_path):
+    out = _run(tmp_path)
+    with pytest.raises(ValueError, match=r"episodes must be an integer >= 1 \(evaluation episodes\); got 0"):
+        train.evaluate_run(out, episodes=0)
+
+
+@pytest.mark.parametrize("args, match", [
+    (["train", "sac-her", "PointReach-v0", "--steps", "-5"], "steps must be an integer >= 1"),
+    (["train", "sac-her", "PointReach-v0", "--steps", "0"], "steps must be an integer >= 1"),
+    (["train", "sac-her", "PointReach-v0", "--steps", "10", "--set", "eval_every=0"], "eval_every must be an integer >= 1"),
+    (["eval", "RUN", "--episodes", "0"], "episodes must be an integer >= 1"),
+])
+def test_cli_refuses_empty_budgets_with_exit_code_2(tmp_path, args, match):
+    args = [str(tmp_path / "run") if a == "RUN" else a for a in args]
+    if args[0] == "train":
+        args += ["--out", str(tmp_path / "t"), "--quiet"]
+    res = subprocess.run([sys.executable, "-m", "hrl_edu.cli", *args], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 2 and match in res.stderr, res.stdout + res.stderr
+
+
 def test_run_directory_without_checkpoint(tmp_path):
     (tmp_path / "r").mkdir()
     with pytest.raises(FileNotFoundError, match="no config.json"):

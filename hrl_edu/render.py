@@ -55,6 +55,29 @@ class BackendChoice:
 
 _CHOICE: BackendChoice | None = None
 
+#: the OSMesa library under the names PyOpenGL and MuJoCo load it by (Debian's libosmesa6 ships .so.8)
+_OSMESA_NAMES = ("libOSMesa.so", "libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.dylib")
+OSMESA_MISSING = (
+    "the OSMesa library (libOSMesa) is not installed. Debian/Ubuntu: sudo apt-get install libosmesa6; "
+    "Fedora: sudo dnf install mesa-libOSMesa. Or unset MUJOCO_GL to let hrl-edu choose (EGL first)"
+)
+
+
+def osmesa_available() -> bool:
+    """Can the OSMesa library be loaded? (Without it PyOpenGL fails obscurely, at ``import mujoco``.)"""
+    import ctypes
+    import ctypes.util
+
+    for name in (*_OSMESA_NAMES, ctypes.util.find_library("OSMesa")):
+        if not name:
+            continue
+        try:
+            ctypes.CDLL(name)
+            return True
+        except OSError:
+            continue
+    return False
+
 _PROBE = (
     "import mujoco\n"
     "ctx = mujoco.GLContext(16, 16)\n"
@@ -65,6 +88,8 @@ _PROBE = (
 
 def _probe(backend: str, timeout: float = 60.0) -> str | None:
     """Try to make a GL context with ``backend`` in a subprocess; return None or the error text."""
+    if backend == "osmesa" and not osmesa_available():
+        return OSMESA_MISSING
     env = dict(os.environ, MUJOCO_GL=backend, PYOPENGL_PLATFORM=backend)
     try:
         out = subprocess.run(
@@ -105,6 +130,10 @@ def ensure_gl_backend(strict: bool = True) -> BackendChoice:
                 "Unset it to let hrl-edu choose, or\n" + INSTALL_HELP
             )
         choice.backend, choice.source = user.lower(), "MUJOCO_GL"
+        if user.lower() == "osmesa" and not osmesa_available():
+            # MuJoCo cannot even be imported then (PyOpenGL's "'NoneType' object has no attribute
+            # 'glGetError'"), so this is an error whatever ``strict`` says.
+            raise GLBackendError(f"MUJOCO_GL='osmesa' is set, but {OSMESA_MISSING}.")
         if user.lower() in HEADLESS_BACKENDS:
             os.environ.setdefault("PYOPENGL_PLATFORM", user.lower())
     elif "mujoco" in sys.modules:

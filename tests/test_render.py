@@ -98,6 +98,8 @@ def _run(snippet, env_extra, *args):
     return subprocess.run([sys.executable, "-c", snippet, *args], env=env, capture_output=True, text=True, timeout=120)
 
 
+@pytest.mark.skipif(not render.osmesa_available(),
+                    reason="libosmesa6 (the OSMesa library) is not installed: only EGL can be checked here")
 def test_egl_and_osmesa_both_render_the_same_frame(tmp_path):
     out = {}
     for backend in ("egl", "osmesa"):
@@ -107,6 +109,33 @@ def test_egl_and_osmesa_both_render_the_same_frame(tmp_path):
         assert res.stdout.strip().endswith("1 1"), res.stdout
         out[backend] = np.load(tmp_path / f"{backend}.npy")
     assert np.abs(out["egl"].astype(int) - out["osmesa"].astype(int)).mean() < 2.0
+
+
+def test_osmesa_without_its_library_names_the_package_to_install():
+    # render.py alone, with the library reported missing: what a machine without libosmesa6 sees
+    snippet = textwrap.dedent(
+        f"""
+        import importlib.util, os, sys
+        os.environ["MUJOCO_GL"] = "osmesa"
+        spec = importlib.util.spec_from_file_location("r", {str(ROOT / "render.py")!r})
+        r = importlib.util.module_from_spec(spec); sys.modules["r"] = r; spec.loader.exec_module(r)
+        r.osmesa_available = lambda: False
+        try:
+            r.ensure_gl_backend(strict=False)
+        except r.GLBackendError as e:
+            print("ERR", e)
+        """
+    )
+    res = _run(snippet, {})
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert "ERR MUJOCO_GL='osmesa'" in res.stdout and "apt-get install libosmesa6" in res.stdout
+
+
+@pytest.mark.skipif(render.osmesa_available(), reason="libosmesa6 is installed: the missing-library error cannot occur")
+def test_import_with_osmesa_missing_says_which_package_to_install():
+    res = _run("import hrl_edu", {"MUJOCO_GL": "osmesa"})
+    assert res.returncode != 0
+    assert "GLBackendError" in res.stderr and "libosmesa6" in res.stderr and "glGetError" not in res.stderr
 
 
 def test_probe_picks_a_backend_when_mujoco_gl_is_unset(tmp_path):

@@ -175,7 +175,7 @@ def main(argv=None) -> int:
     fig.savefig(out / "curves.png", dpi=110)
 
     meta = {
-        "command": " ".join(shlex.quote(a) for a in [sys.executable, *sys.argv]),
+        "command": " ".join(shlex.quote(a) for a in ["python", *sys.argv]),
         "commit": train.git_commit(),
         "date": datetime.date.today().isoformat(),
         "env": args.env, "steps": args.steps, "seeds": args.seeds, "variants": chosen, "hidden": args.hidden,

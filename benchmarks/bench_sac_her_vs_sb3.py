@@ -26,9 +26,10 @@ library functions). Results: printed tables plus JSON and CSV under ``benchmarks
 
 FetchReach-v4 with gymnasium-robotics 1.4.2 fails on mujoco >= 3.12 (``mjtJoint`` members stop comparing
 equal to numpy ints, so ``assert joint_type in (mjJNT_HINGE, mjJNT_SLIDE)`` fails in
-``gymnasium_robotics.utils.mujoco_utils``). Unless ``--no-fetch-patch``, the script then points that
-module's ``mujoco`` name at a copy of the mujoco module whose ``mjtJoint`` members are plain ints, so
-every joint-type comparison there is int against int. Nothing on disk changes.
+``gymnasium_robotics.utils.mujoco_utils``). Unless ``--no-fetch-patch``, the script then applies the
+package's fix, :func:`hrl_edu.envs.robotics.fix_joint_type_comparison` (that module sees ``mujoco`` with
+``mjtJoint`` members as plain ints, so every joint-type comparison there is int against int). Nothing on
+disk changes.
 """
 
 from __future__ import annotations
@@ -57,7 +58,7 @@ RESULTS = ROOT / "benchmarks" / "results"
 POINT = "hrl_edu/PointReach-v0"
 FETCH = "FetchReach-v4"
 
-# Per-env default budgets (env steps, evaluation period). FetchReach: STACK.md measured SB3 at 0.80 greedy
+# Per-env default budgets (env steps, evaluation period). FetchReach: SB3 alone measured 0.80 greedy
 # success after 10k steps with gamma .95, lr 1e-3, net [64, 64] (these settings) and 1.00 at 15k with its
 # defaults; 10k lands on the knee of the curve, so the default runs to 15k (evaluations include 10k).
 DEFAULT_BUDGET = {POINT: (6000, 1000), FETCH: (15000, 2500)}
@@ -93,21 +94,10 @@ TORCH_THREADS = 1
 
 
 def _patch_mujoco_utils() -> None:
-    """Make gymnasium-robotics compare joint types as ints (see the module docstring)."""
-    import types
+    """Make gymnasium-robotics compare joint types as ints: the package's fix (hrl_edu.envs.robotics)."""
+    from hrl_edu.envs import robotics
 
-    import mujoco
-    from gymnasium_robotics.utils import mujoco_utils
-
-    if getattr(mujoco_utils.mujoco, "_hrl_edu_int_joints", False):
-        return
-    shim = types.ModuleType("mujoco")
-    shim.__dict__.update(vars(mujoco))
-    shim.mjtJoint = types.SimpleNamespace(
-        **{n: int(getattr(mujoco.mjtJoint, n)) for n in dir(mujoco.mjtJoint) if n.startswith("mjJNT_")}
-    )
-    shim._hrl_edu_int_joints = True
-    mujoco_utils.mujoco = shim
+    robotics.fix_joint_type_comparison()
 
 
 def setup_env(env_id: str, fetch_patch: bool) -> None:

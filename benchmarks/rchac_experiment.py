@@ -305,7 +305,7 @@ def main(argv=None) -> int:
     write_csv(root / "summary.csv", summary)
     write_csv(root / "differences.csv", diffs)
     plot(root, results)
-    meta = {"command": " ".join(shlex.quote(a) for a in [sys.executable, *sys.argv]), "commit": train.git_commit(),
+    meta = {"command": " ".join(shlex.quote(a) for a in ["python", *sys.argv]), "commit": train.git_commit(),
             "date": datetime.date.today().isoformat(), "seeds": args.seeds, "ablation_seeds": args.ablation_seeds,
             "parts": args.only, "smoke": args.smoke, "tasks": {k: list(v) for k, v in TASKS.items()},
             "wall_s_this_call": round(time.perf_counter() - start, 1), "runs_finished": len(results),

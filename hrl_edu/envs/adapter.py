@@ -105,19 +105,19 @@ class GoalEnvAdapter(gym.Wrapper):
         ag = samples[0][1]
 
         self.reward_offset = self._reward_offset(ag, info)
-        self.goal_threshold = self._per_dim(
-            goal_threshold if goal_threshold is not None else facts.get("threshold", None) or self._bisect_threshold(ag, info),
-            goal_dim, "goal_threshold",
-        )
+        if goal_threshold is None:
+            goal_threshold = facts["threshold"] if "threshold" in facts else self._bisect_threshold(ag, info)
+        self.goal_threshold = self._per_dim(goal_threshold, goal_dim, "goal_threshold")
         # where the achieved goal sits in the (possibly extended) observation
         obs_dim = env.observation_space["observation"].shape[0]
         if subgoal_dims is not None:
             dims = np.asarray(subgoal_dims, dtype=np.int64).reshape(-1)
-            if dims.size != goal_dim or dims.min(initial=0) < 0 or dims.max(initial=0) >= obs_dim:
-                raise ValueError(
-                    f"subgoal_dims={dims.tolist()}: need {goal_dim} observation indices in [0, {obs_dim})"
-                )
             self.append_achieved_goal = bool(append_achieved_goal)
+            size = obs_dim + goal_dim * self.append_achieved_goal  # indices into the observation the learners see
+            if dims.size != goal_dim or dims.min(initial=0) < 0 or dims.max(initial=0) >= size:
+                raise ValueError(
+                    f"subgoal_dims={dims.tolist()}: need {goal_dim} observation indices in [0, {size})"
+                )
         else:
             found = None if append_achieved_goal else _find_goal_dims(samples)
             if found is None and append_achieved_goal is False:
@@ -228,8 +228,10 @@ class GoalEnvAdapter(gym.Wrapper):
 
     @staticmethod
     def _per_dim(value, dim: int, name: str) -> np.ndarray:
-        arr = np.broadcast_to(np.asarray(value, dtype=np.float64), (dim,)).copy() if np.ndim(value) == 0 \
-            else np.asarray(value, dtype=np.float64)
+        """One positive number per coordinate, from a number or a sequence; ValueError naming ``name``."""
+        arr = np.asarray(value, dtype=np.float64)
+        if arr.ndim == 0:
+            arr = np.full(dim, float(arr))
         if arr.shape != (dim,) or not np.all(arr > 0):
             raise ValueError(f"{name}={value!r}: need a positive number or {dim} positive numbers")
         return arr

@@ -1,0 +1,8 @@
+# Flat SAC+HER (future, k=4) on the same adapted maze, 64x64 networks, otherwise package defaults.
+# hrl-edu sweep benchmarks/maze/sac-her.yaml --out runs/maze
+name: maze-sac-her
+algo: sac-her
+env: PointMaze_UMaze-v3
+steps: 20000
+seeds: 3
+overrides: {hidden: [64, 64], eval_every: 2000, eval_episodes: 20}

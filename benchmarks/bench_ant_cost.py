@@ -6,7 +6,8 @@
 1. Env steps/s under uniform random actions, in one process, for AntReacher-v0, AntFourRooms-v0 (both
    bodies) and gymnasium's Ant-v5 side by side, with the physics steps each env step makes
    (frame_skip) and the cost of one physics step (mj_step). The ratios are printed in the same run.
-2. A 2-level HAC training profile on AntReacher-v0 (the settings of benchmarks/seed_tasks/ant_reacher.yaml):
+2. A 2-level HAC training profile on AntReacher-v0 (HAC's schedule, and the settings of
+   benchmarks/seed_tasks/ant_reacher.yaml):
    seconds in env.step, in acting (the levels' forward passes), in the updates, and the rest (storing,
    relabelling, Python), per 1000 env steps.
 
@@ -68,11 +69,16 @@ class _Timer:
         return inner
 
 
-def hac_profile(episodes: int) -> dict:
-    env = train.make_env("hrl_edu/AntReacher-v0")
+#: the settings of benchmarks/seed_tasks/ant_reacher.yaml
+SEED_TASK = ({"ddpg.normalise_inputs": "true", "time_scales": "50,10", "l0_goal_horizon": "100",
+              "l0_updates_per_episode": "200", "subgoal_radius": "2.0"}, {"body": "heavy", "subgoal": "xy"})
+
+
+def hac_profile(episodes: int, overrides=None, env_kwargs=None) -> dict:
+    env = train.make_env("hrl_edu/AntReacher-v0", **(env_kwargs or {}))
     spec = train._algo("hac")
     sections = spec.defaults(env, None)
-    train.apply_overrides(sections, train.TrainConfig(algo="hac"), {"ddpg.normalise_inputs": "true"})
+    train.apply_overrides(sections, train.TrainConfig(algo="hac"), overrides or {"ddpg.normalise_inputs": "true"})
     torch.set_num_threads(1)
     agent = spec.build(env, sections, 0)
     t_env, t_act, t_upd = _Timer(), _Timer(), _Timer()
@@ -113,10 +119,13 @@ def main(argv=None) -> int:
         name = r["env"].split("/")[-1] + (f" ({r['kwargs']['body']})" if r["kwargs"] else "")
         print(f"{name:<26}{r['steps_per_s']:>9.0f}{r['steps_per_s'] / ref:>9.2f}"
               f"{r['frame_skip']:>15}{r['mj_step_us']:>12.1f}")
-    prof = hac_profile(2 if args.quick else 8)
-    print(f"\n2-level HAC on AntReacher-v0 (40 updates of 1024 per level per episode): {prof['steps_per_s']:.0f} env steps/s")
-    for k, v in prof["per_1000_steps_s"].items():
-        print(f"  {k:<10}{v:>7.2f} s per 1000 env steps  ({v / prof['per_1000_steps_s']['total']:.0%})")
+    profiles = {}
+    for name, (over, kw) in {"HAC's schedule (40 updates of 1024 per level per episode)": (None, None),
+                             "benchmarks/seed_tasks/ant_reacher.yaml (200 level-0 updates)": SEED_TASK}.items():
+        prof = profiles[name] = hac_profile(2 if args.quick else 8, over, kw)
+        print(f"\n2-level HAC on AntReacher-v0, {name}: {prof['steps_per_s']:.0f} env steps/s")
+        for k, v in prof["per_1000_steps_s"].items():
+            print(f"  {k:<10}{v:>7.2f} s per 1000 env steps  ({v / prof['per_1000_steps_s']['total']:.0%})")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"ant_cost_{time.strftime('%Y%m%d-%H%M%S')}.json"
@@ -124,7 +133,7 @@ def main(argv=None) -> int:
         "command": "python benchmarks/bench_ant_cost.py" + (" --quick" if args.quick else ""),
         "commit": train.git_commit(), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
         "load_before": load0, "load_after": os.getloadavg(), "python": sys.version.split()[0],
-        "mujoco": mujoco.__version__, "torch": torch.__version__, "env_rates": rates, "hac_profile": prof,
+        "mujoco": mujoco.__version__, "torch": torch.__version__, "env_rates": rates, "hac_profiles": profiles,
     }, indent=2))
     print(f"wrote {path}")
     return 0

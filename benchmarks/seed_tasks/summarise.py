@@ -1,8 +1,8 @@
 """Summarise the seed-task sweeps in data/seed_tasks into data/seed_tasks/README.md and one plot per sweep.
 
     python benchmarks/seed_tasks/summarise.py            # after the sweeps of benchmarks/seed_tasks/*.yaml
-    python benchmarks/seed_tasks/summarise.py --ship     # also: keep only the shipped checkpoints (SHIP), drop
-                                                         # replay buffers, write their data/manifest.json entries
+    python benchmarks/seed_tasks/summarise.py --ship     # also: prune finished runs' checkpoints to the shipped
+                                                         # ones (SHIP) and write their data/manifest.json entries
 
 For every sweep directory (one with a manifest.json): per config, the greedy success of each seed at its last
 evaluation, the best evaluation, the first env steps at which the task's target was met, and the reading of
@@ -90,51 +90,54 @@ def summarise_sweep(sweep: Path) -> tuple[list[str], Path | None]:
     return lines, png
 
 
-#: runs whose checkpoint ships (data/manifest.json entry name -> sweep, config filter); every other run keeps
-#: only config.json and metrics.csv (data/ stays small; tests/test_data.py re-evaluates the shipped ones)
+#: runs whose checkpoint ships (data/manifest.json entry name -> sweep, config filter). Finished runs of other
+#: configs keep only config.json and metrics.csv (data/ stays small); unfinished runs keep their checkpoint, so
+#: that `hrl-edu sweep` can continue them in a clone (a warm restart: replay buffers are never shipped).
 SHIP = {
-    "seed_causal": ("causal", {"ddpg.normalise_inputs": "true"}),
+    "learn_causal": ("causal", {"ddpg.normalise_inputs": "true"}),
     "seed_ant_reacher": ("ant_reacher", {}),
 }
 
 
 def ship() -> None:
-    """Drop replay buffers and TensorBoard files, keep checkpoints only of SHIP, write their manifest entries."""
-    import shutil
+    """Prune finished runs' checkpoints to SHIP's, and write SHIP's data/manifest.json entries.
 
+    Replay buffers (resume.pt) and TensorBoard files are left alone: .gitignore keeps them out of git."""
     from hrl_edu.train import read_metrics
 
-    keep = {}
+    keep, kept_dirs = {}, set()
     for name, (sweep, config) in SHIP.items():
         path = DATA / sweep / "manifest.json"
         if not path.exists():
             continue
         runs = [r for r in json.loads(path.read_text())["runs"]
-                if r["status"] == "done" and all(str(r["config"].get(k, "")).lower() == v for k, v in config.items())]
+                if all(str(r["config"].get(k, "")).lower() == v for k, v in config.items())
+                and (DATA / sweep / r["name"] / "checkpoint.pt").exists() and (DATA / sweep / r["name"] / "metrics.csv").exists()]
         if runs:
             keep[name] = (sweep, runs)
-    kept_dirs = {DATA / sweep / r["name"] for sweep, runs in keep.values() for r in runs}
-    for f in DATA.rglob("resume.pt"):
-        f.unlink()
-    for d in DATA.rglob("tb"):
-        shutil.rmtree(d)
-    for f in DATA.rglob("checkpoint.pt"):
-        if f.parent not in kept_dirs:
-            f.unlink()
+            kept_dirs |= {DATA / sweep / r["name"] for r in runs}
+    for mpath in DATA.glob("*/manifest.json"):
+        for r in json.loads(mpath.read_text())["runs"]:
+            d = mpath.parent / r["name"]
+            if r["status"] == "done" and d not in kept_dirs and (d / "checkpoint.pt").exists():
+                (d / "checkpoint.pt").unlink()
     manifest_path = ROOT / "data" / "manifest.json"
     manifest = json.loads(manifest_path.read_text())
     entries = [e for e in manifest["entries"] if e["name"] not in keep]
     for name, (sweep, runs) in keep.items():
         cfgs = [json.loads((DATA / sweep / r["name"] / "config.json").read_text()) for r in runs]
+        last = [read_metrics(DATA / sweep / r["name"])[-1] for r in runs]
+        steps = {int(x["env_steps"]) for x in last}
+        total = cfgs[0]["train"]["total_steps"]
         entries.append({
             "name": name,
             "algorithm": cfgs[0]["train"]["algo"],
             "env": cfgs[0]["train"]["env_id"].split("/")[-1],
             "preset": cfgs[0].get("preset"),
             "seeds": [r["seed"] for r in runs],
-            "env_steps": cfgs[0]["train"]["total_steps"],
-            "final_greedy_success": {str(r["seed"]): read_metrics(DATA / sweep / r["name"])[-1]["eval_success_rate"]
-                                     for r in runs},
+            "env_steps": total if all(r["status"] == "done" for r in runs) else min(steps),
+            "complete": all(r["status"] == "done" for r in runs),
+            "final_greedy_success": {str(r["seed"]): x["eval_success_rate"] for r, x in zip(runs, last, strict=True)},
             "runs": [f"seed_tasks/{sweep}/{r['name']}" for r in runs],
             "commands": [c["command"] + f" --out data/seed_tasks/{sweep}/{r['name']}" for c, r in zip(cfgs, runs, strict=True)],
             "commit": cfgs[0]["commit"],

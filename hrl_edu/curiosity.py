@@ -17,7 +17,7 @@ normalised with a running min and max into :math:`[-1, 0]` and mixed with the ex
 Surprising transitions (high :math:`e`) get :math:`r_c` near 0 (the best value under a :math:`-1/0` reward), so the
 agent is drawn towards what it cannot predict yet.
 
-What CHAC's code does (ALGORITHMS.md section 3), and the switches here:
+What CHAC's code does (docs/reference.md section 3), and the switches here:
 
 * the bonus is computed **at learning time** on every sampled batch, for **every** transition kind, penalties
   included (``apply_to="all"``; ``"no_penalty"`` leaves subgoal-testing penalties untouched);

@@ -28,7 +28,7 @@ Pseudocode of one :meth:`DDPG.update`
 3. one Adam step on ``L_pi`` (the critic's weights are frozen for this step)
 4. Polyak-average the target networks
 
-HAC's choices (see ``ALGORITHMS.md`` section 2): 3x64 ReLU, Adam 1e-3, gamma 0.98, **no**
+HAC's choices (see ``docs/reference.md`` section 2): 3x64 ReLU, Adam 1e-3, gamma 0.98, **no**
 target networks, bounded critic ``Q in [-H, 0]`` with ``q_init = -0.067``, 0.3 random
 actions and 0.2 noise. Levy also clips the target to [-H, 0] (``clip_target=True``); CHAC does not.
 

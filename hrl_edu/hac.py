@@ -2,7 +2,7 @@ r"""Hierarchical Actor-Critic (HAC): a hierarchy of goal-conditioned policies tr
 
 Levy, Konidaris, Platt & Saenko, "Learning Multi-Level Hierarchies with Hindsight", ICLR 2019
 (arXiv:1712.00948). Implementation details follow the authors' code and CHAC's PyTorch port
-(``ALGORITHMS.md`` section 2); where they differ, :class:`HACConfig` has a documented switch.
+(``docs/reference.md`` section 2); where they differ, :class:`HACConfig` has a documented switch.
 
 Idea
 ----
@@ -427,7 +427,7 @@ def hindsight_goal_transitions(
 
 
 def buffer_capacity(level: int, config: HACConfig) -> int:
-    r"""Transitions level ``level``'s buffer holds (ALGORITHMS.md's rule, with H per level).
+    r"""Transitions level ``level``'s buffer holds (the rule of docs/reference.md section 2, with H per level).
 
     .. math::
 
@@ -970,7 +970,7 @@ def _check_template(template, cfg: HACConfig) -> None:
 # -------------------------------------------------------------------------------------------------
 
 
-#: Per-task settings of the papers' runs (ALGORITHMS.md sections 1-2), applied on top of PRESETS[preset].
+#: Per-task settings of the papers' runs (docs/reference.md sections 1-2), applied on top of PRESETS[preset].
 #: "levy" = Levy's HAC code (design_agent_and_env.py per task), "chac" = CHAC's defaults (27, 27 time scales).
 TASK_PRESETS: dict[str, dict[str, dict]] = {
     "AntReacher-v0": {

@@ -55,14 +55,23 @@ def aligned(run_dirs: Sequence[str | Path], metric: str = "eval_success_rate", x
     return np.array(common), np.array([[s[c] for c in common] for s in series], dtype=float)
 
 
+#: One colour per learner wherever it appears, so a curve keeps its colour from one tutorial to the next.
+LABEL_COLOURS = {"SAC": "tab:blue", "DDPG": "tab:orange", "SAC + HER": "tab:green", "DDPG + HER": "tab:red"}
+
+
 def learning_curves(
     groups: Mapping[str, Sequence[str | Path]],
     metric: str = "eval_success_rate",
     ax=None,
     spread: str = "std",
     title: str | None = None,
+    colours: Mapping[str, str] | None = None,
 ):
-    """Mean over seeds with a shaded band (``std``, or ``minmax``) for each labelled group of runs."""
+    """Mean over seeds with a shaded band (``std``, or ``minmax``) for each labelled group of runs.
+
+    A label found in ``colours`` (or else in :data:`LABEL_COLOURS`) gets that colour; others take the next of
+    matplotlib's cycle.
+    """
     import matplotlib.pyplot as plt
 
     if spread not in ("std", "minmax"):
@@ -75,7 +84,8 @@ def learning_curves(
         lo, hi = (mean - ys.std(0), mean + ys.std(0)) if spread == "std" else (ys.min(0), ys.max(0))
         if metric.endswith("success_rate"):  # a rate's band stays inside [0, 1]
             lo, hi = np.clip(lo, 0, 1), np.clip(hi, 0, 1)
-        (line,) = ax.plot(xs, mean, label=f"{label} (n={len(dirs)})")
+        colour = (colours or {}).get(label, LABEL_COLOURS.get(label))
+        (line,) = ax.plot(xs, mean, label=f"{label} (n={len(dirs)})", **({"color": colour} if colour else {}))
         ax.fill_between(xs, lo, hi, color=line.get_color(), alpha=0.2)
     ax.set_xlabel("env steps")
     ax.set_ylabel(metric.replace("_", " "))

@@ -19,7 +19,7 @@ best-fitted states (lowest triplet loss) penalise moving away from the previous 
     L = L_\text{slow} + \lambda \cdot \operatorname{mean}_{s \in S_k} \lVert \phi(s) - \phi_\text{old}(s) \rVert^2 .
 
 ``stable_selection="paper"`` takes the k% *lowest*-loss states (the paper's "best fitted"); ``"code"`` takes
-``argsort(p)[int(kN):]`` as HESS's released code does, i.e. everything *except* the k% best fitted. ALGORITHMS.md
+``argsort(p)[int(kN):]`` as HESS's released code does, i.e. everything *except* the k% best fitted. docs/reference.md section 4
 flags this discrepancy; both are here and a tutorial can compare them.
 
 **3. Prioritised sampling.** Each stored state keeps its last triplet loss :math:`p` (initially 1); triplets are

@@ -1,4 +1,4 @@
-"""HAC's Ant Reacher, Ant Four Rooms and UR5 Reacher: the task definitions of ALGORITHMS.md 1a/1b.
+"""HAC's Ant Reacher, Ant Four Rooms and UR5 Reacher: the task definitions of docs/reference.md sections 1a and 1b.
 
 The generic contract (env checker, stepped reward == compute_reward, truncation, seeded reset)
 is checked for every env in tests/test_envs.py; these tests check what is specific to each task.

@@ -1,4 +1,4 @@
-"""HAC's `tuned` preset (issue 5's learnability runs): its values, and the shipped runs that used it."""
+"""HAC's `tuned` preset (the learnability runs of tutorial 04): its values, and the shipped runs that used it."""
 
 from __future__ import annotations
 

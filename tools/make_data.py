@@ -46,7 +46,7 @@ ENTRIES = {
                               {"levels": "2", "subgoal_test_prob": "0", **FOURROOMS}),
     # ~4x HAC's time per env step: 2 seeds (not 3) so the set fits its time budget at the same env-step budget
     "sac-her_FourRooms": ("sac-her", "PointFourRooms-v0", FOURROOMS_STEPS, (0, 1), {"hidden": "64,64", **FOURROOMS}),
-    # issue 5's evidence of learnability: 2-level HAC with `--preset tuned` on three seed-paper tasks (tutorial 04).
+    # evidence of learnability: 2-level HAC with `--preset tuned` on three seed-paper tasks (tutorial 04).
     # Budgets sized so the four runs fit ~40 minutes one after the other on one core; measured (evaluations
     # included, another training on the second core): UR5 ~185 env steps/s (~540 s a seed), Causal ~210 (474 s),
     # Ant ~270 (666 s).

@@ -11,7 +11,7 @@ motors, actions in [-1, 1]^8, each held for 15 physics steps of 0.02 s (RK4), i.
   a higher level also says how fast the torso should be moving when it gets there.
 * Success: every coordinate within its threshold (not a Euclidean ball).
 
-Tasks (ALGORITHMS.md section 1a):
+Tasks (docs/reference.md section 1a):
 
 =====================  ==============================  ==============================
 task                   ``AntReacher-v0``               ``AntFourRooms-v0``

@@ -1,11 +1,11 @@
 """Causal Dependency: press the button(s) first, then the caged goal can be reached.
 
-A simplified, faithful rebuild of CHAC's causal-dependency task (ALGORITHMS.md section 1d);
+A simplified, faithful rebuild of CHAC's causal-dependency task (docs/reference.md section 1d);
 the model (``assets/causal_dependency.xml``) is our own.
 
 * **Scene.** A table (``table0``, centre (0.922, 0.25, 0.25), half-size 0.35 x 0.35 x 0.25,
   top at z = 0.5); a vertical rod hovering at a fixed height; a red goal cylinder ``object0``
-  under a glass cage on a vertical hinge (range [-2, 0]); ``n_buttons`` blue buttons.
+  under a glass cage on a vertical hinge (range [-2, 0]); ``n_buttons`` white buttons (never the blue of a subgoal marker).
 * **Action** ``a`` in [-1, 1]^2: the rod's mocap target moves to ``rod_xy + 0.05 a`` (clipped to
   the rod's area, table centre +- 0.25); a ``connect`` constraint pulls the rod there during the
   20 physics steps (2 ms each, so one action lasts 0.04 s). z never changes.
@@ -58,7 +58,7 @@ ACTION_SCALE = 0.05
 THRESHOLD = 0.041
 PRESS_DISTANCE = 0.041
 CAGE_OPEN_ANGLE = -1.99
-BUTTON_RGBA = np.array([0.15, 0.3, 0.95, 1.0])
+BUTTON_RGBA = np.array([0.96, 0.96, 0.92, 1.0])  # white: never the blue of a level-1 subgoal marker
 PRESSED_RGBA = np.array([0.15, 0.85, 0.25, 1.0])
 # placement rules (xy distances)
 BUTTON_GOAL_GAP, BUTTON_BUTTON_GAP = 0.15, 0.1

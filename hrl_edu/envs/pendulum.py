@@ -1,4 +1,4 @@
-"""Goal-conditioned pendulum: HAC's swing-up-and-balance task (ALGORITHMS.md section 1c).
+"""Goal-conditioned pendulum: HAC's swing-up-and-balance task (docs/reference.md section 1c).
 
 Rebuilt from its facts (``assets/goal_pendulum.xml`` is our own): a hinge with damping 0.1, a
 1 kg bob 0.5 m from the axis, torque +-2 N m, 2 ms physics steps, 10 per action (0.02 s).

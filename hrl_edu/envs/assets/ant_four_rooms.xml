@@ -1,4 +1,4 @@
-<!-- hrl-edu AntFourRooms (HAC, Levy et al. 2019; facts from ALGORITHMS.md 1a): the ant of
+<!-- hrl-edu AntFourRooms (HAC, Levy et al. 2019; facts from docs/reference.md section 1a): the ant of
      ant_body.xml in four rooms. Walls are 2 m high (half-height 1):
        outer walls   centred at +-8.25, half-sizes 0.25 x 8.25 (east/west), 8.5 x 0.25 (north/south)
        centre cross  half-sizes 0.5 x 3.5 and 3.5 x 0.5 at the origin

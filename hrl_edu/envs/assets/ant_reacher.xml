@@ -1,4 +1,4 @@
-<!-- hrl-edu AntReacher (HAC, Levy et al. 2019; facts from ALGORITHMS.md 1a): the ant of
+<!-- hrl-edu AntReacher (HAC, Levy et al. 2019; facts from docs/reference.md section 1a): the ant of
      ant_body.xml in an open arena walled at +-12 (walls 0.5 thick, 0.8 high). Goals lie in
      [-9.5, 9.5]^2, so the torso can always reach them. 0.02 s RK4 steps; 8 motors, gear 16. -->
 <mujoco model="ant_reacher">

@@ -1,4 +1,4 @@
-<!-- hrl-edu CausalDependency: a rod must touch the blue button(s) before it can reach the red
+<!-- hrl-edu CausalDependency: a rod must touch the white button(s) before it can reach the red
      goal cylinder, which sits under a glass cage. Written for hrl-edu from the facts of CHAC's
      causal-dependency task (table pose, thresholds); the geometry below is our own.
 
@@ -14,7 +14,7 @@
        more than the 0.041 success threshold. Equality `cage_shut` holds the hinge at 0 until
        every button is pressed; then the env switches to `cage_open` (hinge at -1.99) and turns
        the glass's collisions off.
-     * button1..3: mocap bodies with a flat blue disc each (no collision). The env uses the first
+     * button1..3: mocap bodies with a flat white disc each (no collision; green once pressed). The env uses the first
        n_buttons and parks the others, hidden, under the table. -->
 <mujoco model="causal_dependency">
   <compiler angle="radian" autolimits="true"/>
@@ -38,7 +38,7 @@
       <geom type="box" material="glass" contype="2" conaffinity="2" mass="0.05" solref="0.005 1"/>
     </default>
     <default class="button">
-      <geom type="cylinder" size="0.03 0.004" rgba="0.15 0.3 0.95 1" contype="0" conaffinity="0"/>
+      <geom type="cylinder" size="0.03 0.004" rgba="0.96 0.96 0.92 1" contype="0" conaffinity="0"/>
     </default>
   </default>
   <worldbody>

@@ -1,5 +1,5 @@
 <!-- hrl-edu PointFourRooms: the Ant Four Rooms layout (HAC, Levy et al. 2019) scaled by 1/4 for a
-     point mass. Ant geometry (ALGORITHMS.md 1a) -> here: outer walls at +-8.25 -> +-2.0625 (half
+     point mass. Ant geometry (docs/reference.md section 1a) -> here: outer walls at +-8.25 -> +-2.0625 (half
      thickness 0.0625); centre cross 0.5x3.5 / 3.5x0.5 -> 0.125x0.875 / 0.875x0.125; stick-outs at
      +-7.25 on the axes, 0.75x0.5 -> 0.1875x0.125. Doorways span 0.875..1.625 from the centre on
      each axis (3.5..6.5 in the ant's units). The disc has radius 0.1 and the same damped force

@@ -1,4 +1,4 @@
-<!-- hrl-edu UR5Reacher (HAC, Levy et al. 2019; facts from ALGORITHMS.md 1b): a UR5-like arm with
+<!-- hrl-edu UR5Reacher (HAC, Levy et al. 2019; facts from docs/reference.md section 1b): a UR5-like arm with
      its three big joints actuated (shoulder pan, shoulder lift, elbow); the wrist is rigid.
      Written for hrl-edu. Link lengths roughly a UR5's (metres): shoulder 0.089 above the base,
      upper arm 0.425, forearm 0.392, shoulder/elbow side offsets 0.136 / -0.12, wrist 0.11 to the

@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.hrl-edu-installed
 PORT   ?= 8888
 
-.PHONY: lab test test-fast demo bench strip lint doctor clean
+.PHONY: lab test test-fast demo bench strip lint doctor clean assignments grade docs
 
 $(STAMP): pyproject.toml constraints.txt
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -24,6 +24,21 @@ test: $(STAMP)
 ## test-fast: unit tests only (no notebooks, no slow learning checks)
 test-fast: $(STAMP)
 	HRL_EDU_BUDGET=smoke $(BIN)/python -m pytest -m "not slow" --ignore=tests/test_notebooks.py
+
+## assignments: the students' notebooks (answers replaced by stubs, hidden tests removed) and the instructor's,
+## made from the tutorials by nbgrader, in build/assignments (see docs/instructor_guide.md)
+assignments: $(STAMP)
+	$(BIN)/python tools/assignments.py --out build/assignments
+
+## grade: grade SUBMISSIONS=DIR (DIR/STUDENT/NN_name.ipynb) with nbgrader: build/grades/grades.csv and feedback/
+grade: $(STAMP)
+	@test -n "$(SUBMISSIONS)" || { echo "usage: make grade SUBMISSIONS=DIR   (one folder per student: DIR/STUDENT/NN_name.ipynb)"; exit 2; }
+	$(BIN)/python tools/grade.py "$(SUBMISSIONS)" --out build/grades $(GRADE_ARGS)
+
+## docs: the course site (Sphinx + myst-nb) in build/site, tutorials executed at DOCS_BUDGET (standard to publish)
+DOCS_BUDGET ?= standard
+docs: $(STAMP)
+	$(BIN)/python tools/build_docs.py --out build/site --budget $(DOCS_BUDGET) $(DOCS_ARGS)
 
 doctor: $(STAMP)
 	$(BIN)/hrl-edu doctor

@@ -73,6 +73,17 @@ def write_config(course: Path, names: list[str], cell_timeout: int) -> None:
     )
 
 
+def nbgrader_api(course: Path):
+    """nbgrader's Python API on ``course`` with its ``nbgrader_config.py`` (one process for every assignment)."""
+    from nbgrader.apps import NbGraderAPI
+    from nbgrader.coursedir import CourseDirectory
+    from traitlets.config.loader import PyFileConfigLoader
+
+    os.environ.update(PATH=tool_env()["PATH"])  # nbgrader runs `alembic` from this Python's bin folder
+    config = PyFileConfigLoader("nbgrader_config.py", path=str(course)).load_config()
+    return NbGraderAPI(coursedir=CourseDirectory(config=config), config=config)
+
+
 def build(out: Path, cell_timeout: int = 300, quiet: bool = True) -> dict[str, Path]:
     """Write the student and instructor notebooks and the nbgrader course under ``out``; returns ``{name: student path}``."""
     out = Path(out).resolve()
@@ -84,21 +95,21 @@ def build(out: Path, cell_timeout: int = 300, quiet: bool = True) -> dict[str, P
     course = out / "course"
     names = [p.stem for p in paths]
     write_config(course, names, cell_timeout)
+    api = nbgrader_api(course)
     built = {}
     for path in paths:
         src = course / "source" / path.stem
         src.mkdir(parents=True)
         shutil.copy(path, src / path.name)
-        proc = subprocess.run([nbgrader_bin(), "generate_assignment", path.stem, "--force", "--log-level=WARN"],
-                              cwd=course, capture_output=True, text=True, env=tool_env())
-        if proc.returncode != 0:
-            raise SystemExit(f"nbgrader generate_assignment {path.stem} failed:\n{proc.stdout}\n{proc.stderr}")
+        result = api.generate_assignment(path.stem, force=True)
+        if not result["success"]:
+            raise SystemExit(f"nbgrader generate_assignment {path.stem} failed:\n{result.get('log', '')}\n{result.get('error', '')}")
         for sub, made in (("student", course / "release" / path.stem / path.name), ("instructor", path)):
             (out / sub).mkdir(parents=True, exist_ok=True)
             shutil.copy(made, out / sub / path.name)
         built[path.stem] = out / "student" / path.name
         if not quiet:
-            print(f"{path.stem}: {sum(1 for m in nbgrader_cells(path) if m.get('grade'))} graded exercises")
+            print(f"{path.stem}: {sum(1 for m in nbgrader_cells(path) if m.get('grade'))} graded exercises", flush=True)
     return built
 
 

@@ -1,0 +1,147 @@
+"""The tutorials' knobs in a real browser: JupyterLab started here, each notebook run in headless Chromium.
+
+For tutorial 08's temperature slider, and the eta (05) and H (03) sliders: the figure must be drawn on first render,
+before anyone touches the slider, and must change when the slider is dragged. Needs Debian's ``chromium`` and the
+``playwright`` package (its driver ships in the wheel; no browser is downloaded). Under CI both must be present:
+the test fails rather than skips.
+"""
+
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
+         "--disable-sync", "--disable-quic", "--no-first-run"]
+TOKEN = "hrl-edu-browser-test"
+WAIT_S = float(os.environ.get("HRL_EDU_BROWSER_WAIT", 600))  # a notebook's cells, run by the browser, at the smoke budget
+NOTEBOOKS = ["08_hsac_dcl.ipynb", "05_curiosity.ipynb", "03_hierarchical_actor_critic.ipynb"]
+
+pytestmark = pytest.mark.slow
+
+# the figure image's pixels: a hash, the count of non-white pixels, and its size
+PIXELS = """(sel) => {
+  const im = document.querySelector(sel);
+  if (!im || !im.complete || !im.naturalWidth) return null;
+  const c = document.createElement('canvas');
+  c.width = im.naturalWidth; c.height = im.naturalHeight;
+  const g = c.getContext('2d'); g.drawImage(im, 0, 0);
+  const d = g.getImageData(0, 0, c.width, c.height).data;
+  let h = 0, ink = 0;
+  for (let i = 0; i < d.length; i += 4) {
+    h = (h * 31 + d[i] + 3 * d[i + 1] + 7 * d[i + 2]) >>> 0;
+    if (d[i] + d[i + 1] + d[i + 2] < 600) ink++;
+  }
+  return [h, ink, c.width, c.height];
+}"""
+
+
+def _require():
+    missing = []
+    if not Path(CHROMIUM).exists():
+        missing.append("Debian's chromium (apt-get install chromium)")
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        missing.append("playwright (pip install -e '.[dev]')")
+    if missing:
+        message = "the browser test needs " + " and ".join(missing)
+        if os.environ.get("CI"):
+            pytest.fail(message)
+        pytest.skip(message)
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def lab(tmp_path_factory):
+    _require()
+    root = tmp_path_factory.mktemp("lab")
+    for name in NOTEBOOKS:
+        shutil.copy(ROOT / "tutorials" / name, root / name)
+    port = _free_port()
+    env = dict(os.environ, HRL_EDU_BUDGET="smoke", HRL_EDU_OUT=str(root / "out"), MPLBACKEND="Agg")
+    log = open(root / "lab.log", "w")
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "jupyterlab", "--no-browser", "--ip=127.0.0.1", f"--port={port}", "--allow-root",
+         f"--IdentityProvider.token={TOKEN}", f"--ServerApp.root_dir={root}", "--LabApp.expose_app_in_browser=True",
+         "--ServerApp.disable_check_xsrf=False"],
+        env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    url = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.time() + 180
+        while True:
+            try:
+                urllib.request.urlopen(f"{url}/api/status?token={TOKEN}", timeout=5)
+                break
+            except OSError:
+                if proc.poll() is not None or time.time() > deadline:
+                    raise RuntimeError(f"JupyterLab did not start: {(root / 'lab.log').read_text()[-2000:]}") from None
+                time.sleep(1)
+        yield url
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+        log.close()
+
+
+@pytest.fixture(scope="module")
+def browser(lab):
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS, headless=True)
+        yield b
+        b.close()
+
+
+@pytest.mark.parametrize("name", NOTEBOOKS, ids=lambda n: n[:2])
+def test_knob_is_drawn_on_first_render_and_redrawn_when_moved(lab, browser, name, tmp_path):
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    try:
+        page.goto(f"{lab}/lab/tree/{name}?token={TOKEN}")
+        page.wait_for_function("() => window.jupyterapp && window.jupyterapp.shell.currentWidget"
+                               " && window.jupyterapp.shell.currentWidget.sessionContext", timeout=120_000)
+        page.wait_for_function("""() => { const s = window.jupyterapp.shell.currentWidget.sessionContext;
+                                          return s.session && s.session.kernel && s.session.kernel.status === 'idle'; }""",
+                               timeout=180_000)
+        page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
+        figure = "img.hrl-edu-figure"
+        page.wait_for_selector(figure, state="attached", timeout=WAIT_S * 1000)
+        page.wait_for_function(f"() => ({PIXELS})('{figure}') !== null", timeout=60_000)
+        first = page.evaluate(PIXELS, figure)
+        page.screenshot(path=str(tmp_path / f"{name}_first.png"))
+        assert first[1] > 0.02 * first[2] * first[3], f"{name}: the knob's figure is blank on first render: {first}"
+
+        handle = page.locator(".hrl-edu-slider .noUi-handle").first
+        readout = page.locator(".hrl-edu-slider .widget-readout").first
+        before = readout.inner_text()
+        handle.scroll_into_view_if_needed()
+        box = handle.bounding_box()
+        x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+        page.mouse.move(x, y)
+        page.mouse.down()
+        page.mouse.move(x - 60, y, steps=6)   # every knob starts at its right end or in the middle: drag left
+        page.mouse.up()
+        page.wait_for_function(f"(h) => {{ const p = ({PIXELS})('{figure}'); return p && p[0] !== h; }}", arg=first[0],
+                               timeout=120_000)
+        after = page.evaluate(PIXELS, figure)
+        assert readout.inner_text() != before, f"{name}: the slider's value did not change ({before})"
+        assert after[0] != first[0] and after[1] > 0, f"{name}: the figure did not change when the slider moved"
+    finally:
+        page.close()

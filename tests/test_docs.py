@@ -1,0 +1,45 @@
+"""The course site (``make docs``): built here at the smoke budget with the tutorials executed.
+
+The build fails on a Sphinx warning, a cell error or a broken relative link (tools/build_docs.py); the link checker
+itself is tested on pages made here, so a check that stopped finding broken links would fail.
+"""
+
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tools"))
+import build_docs  # noqa: E402
+
+
+def _page(path, body):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(f"<html><body>{body}</body></html>")
+
+
+def test_link_checker_finds_broken_files_and_anchors(tmp_path):
+    _page(tmp_path / "index.html", '<a href="a.html#here">ok</a> <a href="#top">self</a> <p id="top"></p>'
+          '<a href="https://example.org/x">external, not followed</a> <img src="_static/logo.png">')
+    _page(tmp_path / "a.html", '<h1 id="here">a</h1> <a href="b.html">missing page</a> <a href="index.html#nowhere">bad</a>')
+    bad = build_docs.broken_links(tmp_path)
+    assert bad == ["a.html: b.html (no such file)", "a.html: index.html#nowhere (no anchor #nowhere)",
+                   "index.html: _static/logo.png (no such file)"]
+
+
+@pytest.mark.slow
+def test_site_builds_at_smoke_with_tutorials_api_and_guide(tmp_path, monkeypatch):
+    monkeypatch.setenv("HRL_EDU_BUDGET", "smoke")
+    index = build_docs.build(tmp_path / "site", execute=True, budget="smoke")
+    site = index.parent
+    for page in ("instructor_guide.html", "reference.html", "api.html", "tutorials/00_setup_and_rendering.html",
+                 "tutorials/08_hsac_dcl.html"):
+        assert (site / page).exists(), f"{page} missing from the site"
+    api = (site / "api.html").read_text()
+    assert "check_td_target" in api and "figure_slider" in api, "the API reference is made from the docstrings"
+    t01 = (site / "tutorials" / "01_goal_conditioned_rl.html").read_text()
+    assert "not solved yet" in t01, "the tutorial pages are executed (their checks printed)"
+    assert "BEGIN SOLUTION" not in t01 and "reward + gamma * (1.0 - terminated) * q_next" not in t01, "no answers on the site"
+    assert "<img" in (site / "tutorials" / "03_hierarchical_actor_critic.html").read_text(), "plots are on the pages"
+    assert build_docs.broken_links(site) == []

@@ -1,0 +1,123 @@
+"""Build the course site: ``python tools/build_docs.py [--out build/site] [--no-execute]``.
+
+Sphinx with myst-nb renders ``docs/`` (the instructor guide, the reference page, the API reference from the
+docstrings) and the tutorials. The tutorial pages are the *student* versions made by tools/assignments.py (answers
+stay with the instructor), executed at the budget in ``HRL_EDU_BUDGET`` (``make docs`` publishes at
+``standard``; CI builds at ``smoke``) so the pages show their plots and videos. The build fails on any Sphinx warning
+(a broken cross-reference, a bad docstring), on a cell error, and on a broken link: every relative link and anchor
+of the written HTML is checked after the build (external links are not followed: the build needs no network).
+"""
+
+from __future__ import annotations
+
+import argparse
+import html.parser
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+from urllib.parse import unquote, urlsplit
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import assignments  # noqa: E402
+
+ROOT = assignments.ROOT
+
+
+class _Links(html.parser.HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.links, self.ids = [], set()
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if a.get("id"):
+            self.ids.add(a["id"])
+        if tag == "a" and a.get("name"):
+            self.ids.add(a["name"])
+        for key in ("href", "src"):
+            if a.get(key) and tag in ("a", "img", "link", "script", "source", "video"):
+                self.links.append(a[key])
+
+
+def _parse(path: Path) -> _Links:
+    p = _Links()
+    p.feed(path.read_text(errors="replace"))
+    return p
+
+
+def broken_links(site: Path) -> list[str]:
+    """Relative links (files and #anchors) of every HTML page under ``site`` that point nowhere."""
+    parsed, bad = {}, []
+    pages = sorted(site.rglob("*.html"))
+    for page in pages:
+        parsed[page] = _parse(page)
+    for page in pages:
+        for link in parsed[page].links:
+            parts = urlsplit(link)
+            if parts.scheme or link.startswith(("//", "data:", "mailto:", "javascript:")):
+                continue
+            target = page if not parts.path else (page.parent / unquote(parts.path)).resolve()
+            if target.is_dir():
+                target = target / "index.html"
+            if not target.exists():
+                bad.append(f"{page.relative_to(site)}: {link} (no such file)")
+                continue
+            if parts.fragment and target.suffix == ".html":
+                ids = parsed[target].ids if target in parsed else _parse(target).ids
+                if unquote(parts.fragment) not in ids:
+                    bad.append(f"{page.relative_to(site)}: {link} (no anchor #{parts.fragment})")
+    return bad
+
+
+def build(out: Path, execute: bool = True, budget: str | None = None, assignments_dir: Path | None = None) -> Path:
+    """Build the site into ``out``; returns the path of its index page. Raises SystemExit on any failure.
+
+    ``assignments_dir``: a folder made by tools/assignments.py to take the student notebooks from (default: make one).
+    """
+    out = Path(out).resolve()
+    src = out.parent / (out.name + "-src")
+    shutil.rmtree(src, ignore_errors=True)
+    shutil.rmtree(out, ignore_errors=True)
+    shutil.copytree(ROOT / "docs", src)
+    if assignments_dir is None:
+        built = assignments.build(src / "_assignments")
+    else:
+        built = {p.stem: p for p in sorted((Path(assignments_dir) / "student").glob("*.ipynb"))}
+        if not built:
+            raise SystemExit(f"{assignments_dir} holds no student notebooks (build them with tools/assignments.py)")
+    (src / "tutorials").mkdir()
+    for name, student in built.items():
+        shutil.copy(student, src / "tutorials" / f"{name}.ipynb")
+    with tempfile.TemporaryDirectory(prefix="hrl-edu-docs-") as tmp:
+        env = assignments.tool_env(HRL_EDU_OUT=tmp, MPLBACKEND="Agg", HRL_EDU_DOCS_EXECUTE="force" if execute else "off")
+        if budget:
+            env["HRL_EDU_BUDGET"] = budget
+        env.setdefault("HRL_EDU_BUDGET", "standard")
+        cmd = [sys.executable, "-m", "sphinx", "-b", "html", "-W", "--keep-going", "-q", str(src), str(out)]
+        print(f"building the site at HRL_EDU_BUDGET={env['HRL_EDU_BUDGET']} ({'executing' if execute else 'not executing'} "
+              "the tutorials) ...", flush=True)
+        proc = subprocess.run(cmd, env=env)
+    if proc.returncode != 0:
+        raise SystemExit(f"sphinx failed (exit {proc.returncode}): see the warnings and errors above")
+    bad = broken_links(out)
+    if bad:
+        raise SystemExit("broken links in the site:\n  " + "\n  ".join(bad))
+    return out / "index.html"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--out", type=Path, default=ROOT / "build" / "site", help="output folder (default build/site)")
+    ap.add_argument("--no-execute", action="store_true", help="render the tutorials without running them")
+    ap.add_argument("--budget", default=None, help="HRL_EDU_BUDGET for the executed tutorials (default: the environment's, else standard)")
+    ap.add_argument("--assignments", type=Path, default=None, help="reuse the student notebooks of a tools/assignments.py build")
+    args = ap.parse_args(argv)
+    index = build(args.out, execute=not args.no_execute, budget=args.budget, assignments_dir=args.assignments)
+    print(f"site written: {index}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

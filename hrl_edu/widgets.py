@@ -18,7 +18,7 @@ rendered course site.
 from __future__ import annotations
 
 import io
-from typing import Callable
+from collections.abc import Callable
 
 #: CSS classes the browser test looks for
 SLIDER_CLASS = "hrl-edu-slider"

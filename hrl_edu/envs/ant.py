@@ -16,7 +16,7 @@ motors, actions in [-1, 1]^8, each held for 15 physics steps of 0.02 s (RK4), i.
   (``assets/ant_body_heavy.xml``), the body of hrl-edu's first ant.
 * Success: every coordinate within its threshold (not a Euclidean ball).
 
-Tasks (ALGORITHMS.md section 1a):
+Tasks (docs/reference.md section 1a):
 
 =====================  ==============================  ==============================
 task                   ``AntReacher-v0``               ``AntFourRooms-v0``

@@ -12,7 +12,8 @@ from hrl_edu import train as train_mod
 
 DATA = Path(__file__).resolve().parent.parent / "data"
 MANIFEST = json.loads((DATA / "manifest.json").read_text())["entries"]
-LEARN = [e for e in MANIFEST if e["name"].startswith("learn_")]
+#: the learnability entries; a "superseded" one was made with an earlier tuned preset and says so
+LEARN = [e for e in MANIFEST if e["name"].startswith("learn_") and "superseded" not in e]
 
 
 def _spec():
@@ -38,6 +39,8 @@ def test_tuned_preset_values(task, scales, updates, noise):
 
 def test_learn_entries_are_shipped():
     assert {e["name"] for e in LEARN} == {"learn_ur5", "learn_causal", "learn_ant"}
+    superseded = [e for e in MANIFEST if "superseded" in e]
+    assert all(e["superseded"].startswith("made with --preset tuned before") for e in superseded)
 
 
 @pytest.mark.parametrize("entry", LEARN, ids=lambda e: e["name"])

@@ -165,7 +165,6 @@ def readings(row: dict, horizons: dict[int, float] | None = None) -> list[str]:
             v = row.get(f"l{i}_{key}")
             return None if v is None or (isinstance(v, float) and np.isnan(v)) else float(v)
 
-        H = (horizons or {}).get(i, 1.0)
         problems = []
         sat, sens, logits, hg = get("sat"), get("q_sens"), get("logit_out6"), get("r0_hg")
         if sat is not None and sat > 0.8:
@@ -178,8 +177,8 @@ def readings(row: dict, horizons: dict[int, float] | None = None) -> list[str]:
             pos = get("r0pos_hg")
             extra = f"; {pos:.0%} in position alone" if pos is not None else ""
             problems.append(f"hindsight goals trivial: {hg:.0%} already reached{extra}")
-        above = get_above = row.get(f"l{i + 1}_subgoal_success")
-        if get_above is not None and not np.isnan(float(above)) and float(above) < 0.1:
+        above = row.get(f"l{i + 1}_subgoal_success")
+        if above is not None and not np.isnan(float(above)) and float(above) < 0.1:
             problems.append(f"reaches {float(above):.0%} of level {i + 1}'s subgoals")
         if problems:
             lines.append(f"level {i}: " + "; ".join(problems))

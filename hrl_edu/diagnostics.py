@@ -49,6 +49,7 @@ __all__ = [
     "readings",
     "diagnose",
     "plot_instruments",
+    "subgoal_alignment",
 ]
 
 
@@ -186,6 +187,32 @@ def readings(row: dict, horizons: dict[int, float] | None = None) -> list[str]:
             parts = [f"{k} {get(k):.2f}" for k in ("sat", "q_sens", "logit_out6", "r0_hg") if get(k) is not None]
             lines.append(f"level {i}: no symptom (" + ", ".join(parts) + ")")
     return lines
+
+
+def subgoal_alignment(agent, env, episodes: int = 4, seed: int = 10_000, dims=slice(0, 2)) -> dict[str, float]:
+    """Does the top level send level 0 towards the goal? Greedy episodes of a 2-level HAC agent, traced.
+
+    Per attempt, the cosine between the subgoal's direction from the attempt's start and the goal's direction
+    (on the coordinates ``dims``, default x, y); ~0 means the top level proposes reachable subgoals in no
+    particular direction: level 0 works, level 1 has not learned where to go. Returns the mean cosine, the
+    level-0 hit rate, the mean subgoal distance and the success rate.
+    """
+    from hrl_edu import trace
+
+    cos, dist, hits, success = [], [], [], []
+    for i in range(episodes):
+        ep = trace.greedy_trace(agent, env, seed=seed + i)
+        g = np.asarray(ep["goal"])[dims]
+        for a in ep["attempts"]:
+            d = (a["subgoal"] - a["start"])[dims]
+            t = g - a["start"][dims]
+            if np.linalg.norm(d) > 1e-9 and np.linalg.norm(t) > 1e-9:
+                cos.append(float(np.dot(d, t) / np.linalg.norm(d) / np.linalg.norm(t)))
+            dist.append(float(np.linalg.norm(d)))
+        hits.append(ep["hit_rate"])
+        success.append(ep["is_success"])
+    return {"cos_to_goal": float(np.mean(cos)) if cos else float("nan"), "hit_rate": float(np.mean(hits)),
+            "subgoal_distance": float(np.mean(dist)), "success": float(np.mean(success))}
 
 
 INSTRUMENT_KEYS = ("sat", "q_sens", "q_pi", "logit_out6", "r0_ha", "r0_hg", "r0pos_hg", "r0_test")

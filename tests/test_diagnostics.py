@@ -286,3 +286,18 @@ def test_warm_resume_continues_a_run_that_lost_its_replay_buffers(tmp_path):
     assert cfg["warm_restarts"][0]["env_steps"] == int(rows[1]["env_steps"]) or cfg["warm_restarts"][0]["env_steps"] <= 600
     after = train.load_run(out).agent.levels[0].learner.actor.net[0].weight
     assert not torch.equal(before, after)  # it went on learning from the loaded weights
+
+
+def test_subgoal_alignment_sees_a_top_level_that_points_at_the_goal():
+    env = train.make_env("hrl_edu/PointFourRooms-v0")
+    agent = hac.HAC(env, hac.HACConfig(levels=2, time_scales=(5, 4), subgoal_radius=0.3), DDPGConfig(), seed=0)
+    top = agent.levels[1].learner
+
+    def towards(obs, goal, explore):  # a perfect top level: the offset straight at the goal
+        d = np.asarray(goal)[:2] - np.asarray(obs)[:2]
+        return (0.3 * d / (np.linalg.norm(d) + 1e-9)).astype(np.float32)
+    top.act = towards
+    good = diag.subgoal_alignment(agent, env, episodes=2)
+    top.act = lambda obs, goal, explore: -towards(obs, goal, explore)
+    bad = diag.subgoal_alignment(agent, env, episodes=2)
+    assert good["cos_to_goal"] > 0.99 and bad["cos_to_goal"] < -0.99

@@ -555,6 +555,43 @@ def check_measurement(key: str, measure, predict) -> bool:
 
 
 #: Every exercise, by tutorial: (checker, what it asks). The instructor guide's table is made from this.
+def check_saturation(fn) -> bool:
+    """Exercise 09: ``fn(preact)`` = share of pre-tanh actor outputs with ``|u| > 3`` over all rows and dimensions."""
+    from hrl_edu import diagnostics
+
+    rng = np.random.default_rng(9)
+    cases = [np.array([[0.0, 3.5], [-3.01, 2.99]]), rng.normal(0, 3, (64, 8)), np.zeros((5, 2)), np.full((3, 1), -3.0)]
+    for u in cases:
+        ok, got = _attempt(fn, u)
+        if not ok:
+            return False
+        want = diagnostics.saturation(u)
+        assert got is not None and abs(float(got) - want) < 1e-9, (
+            f"for u of shape {u.shape} expected {want:.4f}, got {got}: count |u| > 3 (strictly) over every entry, "
+            "then divide by the number of entries")
+    print("correct: the share of saturated actor outputs, |u| > 3 where tanh is flat")
+    return True
+
+
+def check_verdict(fn) -> bool:
+    """Exercise 09: ``fn(a, b)`` = "better" / "worse" / "inconclusive" from Welch's 95% interval of mean(a) - mean(b)."""
+    from hrl_edu import report
+
+    rng = np.random.default_rng(90)
+    cases = [([0.8, 0.9, 1.0, 0.85, 0.95], [0.0, 0.1, 0.05, 0.0, 0.1]), ([0.1, 0.0, 0.05], [0.9, 0.8, 0.95]),
+             ([0.5, 0.9, 0.1], [0.4, 0.6, 0.5]), (list(rng.normal(0.5, 0.2, 5)), list(rng.normal(0.45, 0.2, 5)))]
+    for a, b in cases:
+        ok, got = _attempt(fn, a, b)
+        if not ok:
+            return False
+        want = report.verdict(report.welch_diff_ci(a, b))
+        assert got == want, (f"a={np.round(a, 2).tolist()}, b={np.round(b, 2).tolist()}: expected {want!r}, got {got!r}. "
+                             "Welch: se^2 = var(a)/n_a + var(b)/n_b (ddof=1), Welch-Satterthwaite df, "
+                             "half-width t_0.975(df) * se; 'inconclusive' when the interval contains 0")
+    print("correct: a verdict that says 'inconclusive' whenever Welch's interval spans 0")
+    return True
+
+
 EXERCISES: dict[str, list[tuple[str, str]]] = {
     "00_setup_and_rendering": [("check_go_to_goal", "a proportional controller for PointReach"),
                                ("check_sparse_reward", "the vectorised, per-dimension sparse reward"),
@@ -576,4 +613,6 @@ EXERCISES: dict[str, list[tuple[str, str]]] = {
                                    ("check_auc", "a run's area under the curve")],
     "08_hsac_dcl": [("check_curriculum_probs", "the DCL softmax"),
                     ("check_ng_shaping", "Ng's shaping term and its telescoping sum")],
+    "09_reading_a_failing_run": [("check_saturation", "the saturation instrument"),
+                                 ("check_verdict", "a verdict from Welch's interval, inconclusive when it spans 0")],
 }

@@ -181,7 +181,14 @@ def readings(row: dict, horizons: dict[int, float] | None = None) -> list[str]:
         above = row.get(f"l{i + 1}_subgoal_success")
         if above is not None and not np.isnan(float(above)) and float(above) < 0.1:
             problems.append(f"reaches {float(above):.0%} of level {i + 1}'s subgoals")
-        if problems:
+        # a level that does its job is not failing, whatever an instrument says (a walking ant's torques
+        # are often bang-bang): competence first = subgoals reached below the top, success at the top
+        competence = above if i < levels[-1] else row.get("eval_success_rate")
+        if competence is not None and not np.isnan(float(competence)) and float(competence) >= 0.5:
+            what = "of level {}'s subgoals".format(i + 1) if i < levels[-1] else "greedy success"
+            parts = [f"{k} {get(k):.2f}" for k in ("sat", "q_sens", "logit_out6", "r0_hg") if get(k) is not None]
+            lines.append(f"level {i}: works ({float(competence):.0%} {what}; " + ", ".join(parts) + ")")
+        elif problems:
             lines.append(f"level {i}: " + "; ".join(problems))
         else:
             parts = [f"{k} {get(k):.2f}" for k in ("sat", "q_sens", "logit_out6", "r0_hg") if get(k) is not None]

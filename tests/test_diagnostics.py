@@ -301,3 +301,9 @@ def test_subgoal_alignment_sees_a_top_level_that_points_at_the_goal():
     top.act = lambda obs, goal, explore: -towards(obs, goal, explore)
     bad = diag.subgoal_alignment(agent, env, episodes=2)
     assert good["cos_to_goal"] > 0.99 and bad["cos_to_goal"] < -0.99
+
+
+def test_readings_say_a_level_works_when_it_does_its_job():
+    row = {"l0_sat": 0.9, "l0_q_sens": 0.5, "l1_subgoal_success": 0.97, "l1_sat": 0.1, "eval_success_rate": 0.9}
+    lines = diag.readings(row)
+    assert lines[0].startswith("level 0: works (97% of level 1's subgoals") and lines[1].startswith("level 1: works (90% greedy")

@@ -82,7 +82,8 @@ def summarise_sweep(sweep: Path) -> tuple[list[str], Path | None]:
                      f"{met}/{len(runs)} | {reading} |")
     ax.axhline(target, color="grey", ls=":", lw=1)
     ax.set(xlabel="env steps (k)", ylabel="greedy success", ylim=(-0.03, 1.03), title=sweep.name)
-    ax.legend(fontsize=7, loc="upper left")
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7, loc="upper left")
     png = DATA / f"{sweep.name}.png"
     fig.savefig(png, dpi=110)
     plt.close(fig)

@@ -312,3 +312,14 @@ def test_adapter_options_pass_through_make():
 def test_a_dense_maze_is_refused_with_the_fix():
     with pytest.raises(ValueError, match=r"A dense reward cannot be converted.*reward_type='sparse'"):
         envs.make("PointMaze_UMaze-v3", reward_type="dense")
+
+
+@needs_robotics
+@pytest.mark.parametrize("name", ["hac", "sac-her"])
+def test_maze_sweep_specs_are_valid(name):
+    from pathlib import Path
+
+    from hrl_edu import sweep
+
+    spec = sweep.load_spec(Path(__file__).resolve().parent.parent / "benchmarks" / "maze" / f"{name}.yaml")
+    assert spec.algo == name and spec.env == "PointMaze_UMaze-v3" and len(spec.seeds) == 3

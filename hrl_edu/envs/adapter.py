@@ -317,6 +317,11 @@ class GoalEnvAdapter(gym.Wrapper):
         self._markers = [(np.asarray(p, dtype=np.float64), tuple(c)) for p, c in markers if p is not None]
 
     def render(self):
+        from hrl_edu import render as _render
+
+        choice = _render.backend_choice()
+        if choice.backend is None:  # the task's own renderer would fail with mujoco's less helpful FatalError
+            raise _render.GLBackendError(_render._no_backend_message(choice.failures))
         if self._markers:
             viewer = self._viewer()
             size = float(np.max(self.goal_threshold)) * 0.8

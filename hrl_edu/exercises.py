@@ -159,7 +159,7 @@ def check_sparse_reward(fn) -> bool:
 def check_sac_target(fn) -> bool:
     """Exercise 01: ``fn(reward, terminated, q1_next, q2_next, logp_next, alpha, gamma)`` = SAC's soft TD target.
 
-    y = r + gamma (1 - d) (min(Q1', Q2') - alpha log pi(a'|s')).
+    ``y = r + gamma (1 - d) (min(Q1', Q2') - alpha log pi(a' | s'))``.
     """
     rng = np.random.default_rng(1)
     n = 8

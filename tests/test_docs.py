@@ -28,6 +28,18 @@ def test_link_checker_finds_broken_files_and_anchors(tmp_path):
                    "index.html: _static/logo.png (no such file)"]
 
 
+def test_warnings_other_than_docstring_markup_are_fatal():
+    log = "\n".join([
+        "/x/hrl_edu/hac.py:docstring of hrl_edu.hac:8: WARNING: Duplicate explicit target name: \"idea\". [docutils]",
+        "<unknown>:1: WARNING: duplicate object description of hrl_edu.hac.HAC.levels, other instance in api",
+        "/x/index.md:12: WARNING: toctree contains reference to nonexisting document 'tutorials/09' [toc.not_readable]",
+        "/x/tutorials/01.ipynb:3: WARNING: Non-consecutive header level increase; H1 to H3 [myst.header]",
+        "   a continuation line of the message above",
+    ])
+    fatal, markup = build_docs.classify(log)
+    assert len(markup) == 2 and len(fatal) == 2 and "nonexisting document" in fatal[0]
+
+
 @pytest.mark.slow
 def test_site_builds_at_smoke_with_tutorials_api_and_guide(tmp_path, monkeypatch):
     monkeypatch.setenv("HRL_EDU_BUDGET", "smoke")

@@ -293,7 +293,7 @@ class HACConfig:
 
 
 #: Named hyperparameter sets: {preset: {section: {field: value}}}: the switches where Levy's and CHAC's
-#: code differ, and "tuned" (issue 5's learnability runs); per-task values are in TASK_PRESETS.
+#: code differ, and "tuned" (the learnability runs of tutorial 04); per-task values are in TASK_PRESETS.
 PRESETS: dict[str, dict[str, dict]] = {
     # The papers' code: no target networks (Levy's README: "Removed Target Networks").
     "levy": {
@@ -309,7 +309,7 @@ PRESETS: dict[str, dict[str, dict]] = {
         },
         "ddpg": {"use_target_networks": False},
     },
-    # The learnability set-up of issue 5 (data/runs/learn_*, tutorial 04): 2 levels, smaller batches and
+    # The learnability set-up (data/runs/learn_*, tutorial 04): 2 levels, smaller batches and
     # per-task update counts and time scales in TASK_PRESETS[task]["tuned"]. Unlike "levy"/"chac" it keeps
     # hrl-edu's default target networks (DDPG tau 0.05; the deviation measured on PointFourRooms, see
     # _defaults); stated here so the preset does not depend on that default.

@@ -75,10 +75,8 @@ def test_exercises_are_marked_in_nbgraders_convention(path):
 
 
 @pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    out = tmp_path_factory.mktemp("assignments")
-    assignments.build(out, cell_timeout=10)
-    return out
+def built(course_build):
+    return course_build
 
 
 def test_build_writes_student_and_instructor_versions(built):

@@ -41,14 +41,14 @@ def test_warnings_other_than_docstring_markup_are_fatal():
 
 
 @pytest.mark.slow
-def test_site_builds_at_smoke_with_tutorials_api_and_guide(tmp_path, monkeypatch):
+def test_site_builds_at_smoke_with_tutorials_api_and_guide(course_build, tmp_path, monkeypatch):
     monkeypatch.setenv("HRL_EDU_BUDGET", "smoke")
-    index = build_docs.build(tmp_path / "site", execute=True, budget="smoke")
+    index = build_docs.build(tmp_path / "site", execute=True, budget="smoke", assignments_dir=course_build)
     site = index.parent
     for page in ("instructor_guide.html", "reference.html", "api.html", "tutorials/00_setup_and_rendering.html",
-                 "tutorials/08_hsac_dcl.html"):
+                 "tutorials/08_hsac_dcl.html", "api/hrl_edu.exercises.html"):
         assert (site / page).exists(), f"{page} missing from the site"
-    api = (site / "api.html").read_text()
+    api = (site / "api" / "hrl_edu.exercises.html").read_text() + (site / "api" / "hrl_edu.widgets.html").read_text()
     assert "check_td_target" in api and "figure_slider" in api, "the API reference is made from the docstrings"
     t01 = (site / "tutorials" / "01_goal_conditioned_rl.html").read_text()
     assert "not solved yet" in t01, "the tutorial pages are executed (their checks printed)"

@@ -19,7 +19,6 @@ from nbclient import NotebookClient
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
-import assignments  # noqa: E402
 import grade  # noqa: E402
 
 from hrl_edu import exercises  # noqa: E402

@@ -19,7 +19,6 @@ from nbclient import NotebookClient
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
-import assignments  # noqa: E402
 import grade  # noqa: E402
 
 from hrl_edu import exercises  # noqa: E402
@@ -81,10 +80,8 @@ def test_exercises_are_marked_in_nbgraders_convention(path):
 
 
 @pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    out = tmp_path_factory.mktemp("assignments")
-    assignments.build(out, cell_timeout=10)
-    return out
+def built(course_build):
+    return course_build
 
 
 def test_build_writes_student_and_instructor_versions(built):

@@ -28,15 +28,27 @@ def test_link_checker_finds_broken_files_and_anchors(tmp_path):
                    "index.html: _static/logo.png (no such file)"]
 
 
+def test_warnings_other_than_docstring_markup_are_fatal():
+    log = "\n".join([
+        "/x/hrl_edu/hac.py:docstring of hrl_edu.hac:8: WARNING: Duplicate explicit target name: \"idea\". [docutils]",
+        "<unknown>:1: WARNING: duplicate object description of hrl_edu.hac.HAC.levels, other instance in api",
+        "/x/index.md:12: WARNING: toctree contains reference to nonexisting document 'tutorials/09' [toc.not_readable]",
+        "/x/tutorials/01.ipynb:3: WARNING: Non-consecutive header level increase; H1 to H3 [myst.header]",
+        "   a continuation line of the message above",
+    ])
+    fatal, markup = build_docs.classify(log)
+    assert len(markup) == 2 and len(fatal) == 2 and "nonexisting document" in fatal[0]
+
+
 @pytest.mark.slow
-def test_site_builds_at_smoke_with_tutorials_api_and_guide(tmp_path, monkeypatch):
+def test_site_builds_at_smoke_with_tutorials_api_and_guide(course_build, tmp_path, monkeypatch):
     monkeypatch.setenv("HRL_EDU_BUDGET", "smoke")
-    index = build_docs.build(tmp_path / "site", execute=True, budget="smoke")
+    index = build_docs.build(tmp_path / "site", execute=True, budget="smoke", assignments_dir=course_build)
     site = index.parent
     for page in ("instructor_guide.html", "reference.html", "api.html", "tutorials/00_setup_and_rendering.html",
-                 "tutorials/08_hsac_dcl.html"):
+                 "tutorials/08_hsac_dcl.html", "api/hrl_edu.exercises.html"):
         assert (site / page).exists(), f"{page} missing from the site"
-    api = (site / "api.html").read_text()
+    api = (site / "api" / "hrl_edu.exercises.html").read_text() + (site / "api" / "hrl_edu.widgets.html").read_text()
     assert "check_td_target" in api and "figure_slider" in api, "the API reference is made from the docstrings"
     t01 = (site / "tutorials" / "01_goal_conditioned_rl.html").read_text()
     assert "not solved yet" in t01, "the tutorial pages are executed (their checks printed)"

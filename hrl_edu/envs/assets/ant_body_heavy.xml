@@ -4,7 +4,7 @@
      hrl-edu ant: a four-legged walker shared by AntReacher and AntFourRooms (included by
      ant_reacher.xml and ant_four_rooms.xml; each of those sets its own motor gear).
 
-     Written for hrl-edu from the facts of HAC's ant tasks (ALGORITHMS.md 1a): a free-floating
+     Written for hrl-edu from the facts of HAC's ant tasks (docs/reference.md section 1a): a free-floating
      torso and four legs, each with a hip hinge (yaw, about the vertical) and an ankle hinge
      (bending the lower leg down), so qpos = 7 (free joint) + 8 = 15 and qvel = 6 + 8 = 14.
      Joint order = qpos order: hip_1, ankle_1, hip_2, ankle_2, hip_3, ankle_3, hip_4, ankle_4.

@@ -169,8 +169,9 @@ def test_grading_scores_solved_partly_solved_and_broken_submissions(built, tmp_p
     assert "not solved yet" in feedback["partly", "t00_go_to_goal"]
     # broken: its deleted grade cell is restored and its (right) answer scores; the rest fail with their reason
     assert [score["broken", e] for e in ex] == [1, 0, 0]
-    assert "ModuleNotFoundError" in feedback["broken", "t00_sparse_reward"]
+    assert "your answer cell raised ModuleNotFoundError" in feedback["broken", "t00_sparse_reward"]
     assert "NameError" in feedback["broken", "t00_random_reach"]   # its answer cell was interrupted before defining it
+    assert "your answer cell raised" in feedback["broken", "t00_random_reach"]           # ... and the feedback says so
     assert [score["garbled", e] for e in ex] == [0, 0, 0] and "could not be graded" in feedback["garbled", "t00_go_to_goal"]
     assert "not an assignment" in feedback["garbled", "99_not_a_tutorial.ipynb"]
     for student in ("solved", "partly", "broken"):

@@ -84,15 +84,25 @@ def _descendants(pid: int) -> list[int]:
     return found
 
 
+def _errors(cell) -> list[str]:
+    names = [o.get("ename") for o in cell.get("outputs", []) if o.get("output_type") == "error"]
+    if "CellTimeoutError" in names:   # nbgrader's record of a cell it interrupted (with the KeyboardInterrupt it sent)
+        return ["CellTimeoutError: it ran past the cell time limit and was stopped"]
+    return [f"{o.get('ename')}: {o.get('evalue')}" for o in cell.get("outputs", []) if o.get("output_type") == "error"]
+
+
 def _cell_messages(notebook: Path) -> dict[str, str]:
-    """grade_id -> what the grade cell printed or raised, from an autograded notebook."""
+    """grade_id -> what the grade cell printed or raised, from an autograded notebook, after what the answer cells
+    since the previous grade cell raised (e.g. a missing import, or a loop stopped at the cell time limit)."""
     nb = json.loads(notebook.read_text())
-    messages = {}
+    messages, answer_errors = {}, []
     for cell in nb["cells"]:
         meta = cell.get("metadata", {}).get("nbgrader", {})
+        if meta.get("solution"):
+            answer_errors += [f"your answer cell raised {e}" for e in _errors(cell)]
         if not meta.get("grade"):
             continue
-        parts = []
+        parts = list(answer_errors)
         for out in cell.get("outputs", []):
             if out.get("output_type") == "error":
                 parts.append(f"{out.get('ename')}: {out.get('evalue')}")
@@ -100,6 +110,7 @@ def _cell_messages(notebook: Path) -> dict[str, str]:
                 parts.append("".join(out.get("text", "")).strip())
         text = " | ".join(p for p in parts if p)
         messages[meta["grade_id"]] = re.sub(r"\s+", " ", text)[:500] or "(no output)"
+        answer_errors = []
     return messages
 
 

@@ -11,7 +11,7 @@ project = "hrl-edu"
 author = "the hrl-edu authors"
 copyright = "hrl-edu authors"
 
-extensions = ["myst_nb", "sphinx.ext.autodoc", "sphinx.ext.napoleon", "sphinx.ext.mathjax", "sphinx.ext.viewcode"]
+extensions = ["myst_nb", "sphinx.ext.autodoc", "sphinx.ext.napoleon", "sphinx.ext.mathjax"]
 exclude_patterns = ["_build", "**.ipynb_checkpoints", "_assignments"]
 myst_enable_extensions = ["dollarmath", "amsmath"]
 myst_heading_anchors = 3

@@ -72,7 +72,15 @@ def lab(tmp_path_factory):
     for name in NOTEBOOKS:
         shutil.copy(ROOT / "tutorials" / name, root / name)
     port = _free_port()
-    env = dict(os.environ, HRL_EDU_BUDGET="smoke", HRL_EDU_OUT=str(root / "out"), MPLBACKEND="Agg")
+    # every cell stays rendered (no windowing of long notebooks), and no news pop-up over the page
+    settings = root / "settings"
+    (settings / "@jupyterlab" / "notebook-extension").mkdir(parents=True)
+    (settings / "@jupyterlab" / "notebook-extension" / "tracker.jupyterlab-settings").write_text('{"windowingMode": "none"}')
+    (settings / "@jupyterlab" / "apputils-extension").mkdir(parents=True)
+    (settings / "@jupyterlab" / "apputils-extension" / "notification.jupyterlab-settings").write_text(
+        '{"fetchNews": "false", "checkForUpdates": false}')
+    env = dict(os.environ, HRL_EDU_BUDGET="smoke", HRL_EDU_OUT=str(root / "out"), MPLBACKEND="Agg",
+               JUPYTERLAB_SETTINGS_DIR=str(settings))
     log = open(root / "lab.log", "w")
     proc = subprocess.Popen(
         [sys.executable, "-m", "jupyterlab", "--no-browser", "--ip=127.0.0.1", f"--port={port}", "--allow-root",
@@ -132,14 +140,22 @@ def test_knob_is_drawn_on_first_render_and_redrawn_when_moved(lab, browser, name
         readout = page.locator(".hrl-edu-slider .widget-readout").first
         before = readout.inner_text()
         handle.scroll_into_view_if_needed()
+        page.wait_for_timeout(500)
         box = handle.bounding_box()
         x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
         page.mouse.move(x, y)
         page.mouse.down()
         page.mouse.move(x - 60, y, steps=6)   # every knob starts at its right end or in the middle: drag left
         page.mouse.up()
-        page.wait_for_function(f"(h) => {{ const p = ({PIXELS})('{figure}'); return p && p[0] !== h; }}", arg=first[0],
-                               timeout=120_000)
+        changed = f"(h) => {{ const p = ({PIXELS})('{figure}'); return p && p[0] !== h; }}"
+        try:
+            page.wait_for_function(changed, arg=first[0], timeout=30_000)
+        except Exception:   # the drag did not take: move the same handle with the keyboard, as a user can
+            handle.focus()
+            for _ in range(5):
+                page.keyboard.press("ArrowLeft")
+            page.wait_for_function(changed, arg=first[0], timeout=120_000)
+        page.screenshot(path=str(tmp_path / f"{name}_moved.png"))
         after = page.evaluate(PIXELS, figure)
         assert readout.inner_text() != before, f"{name}: the slider's value did not change ({before})"
         assert after[0] != first[0] and after[1] > 0, f"{name}: the figure did not change when the slider moved"

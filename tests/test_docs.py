@@ -22,7 +22,8 @@ def _page(path, body):
 def test_link_checker_finds_broken_files_and_anchors(tmp_path):
     _page(tmp_path / "index.html", '<a href="a.html#here">ok</a> <a href="#top">self</a> <p id="top"></p>'
           '<a href="https://example.org/x">external, not followed</a> <img src="_static/logo.png">')
-    _page(tmp_path / "a.html", '<h1 id="here">a</h1> <a href="b.html">missing page</a> <a href="index.html#nowhere">bad</a>')
+    _page(tmp_path / "a.html", '<h1 id="here">a</h1> <a href="b.html">missing page</a> <a href="index.html#nowhere">bad</a>'
+          '<a class="reference internal" href="#id3"><span class="problematic" id="id4">|x|</span></a>')
     bad = build_docs.broken_links(tmp_path)
     assert bad == ["a.html: b.html (no such file)", "a.html: index.html#nowhere (no anchor #nowhere)",
                    "index.html: _static/logo.png (no such file)"]

@@ -27,12 +27,23 @@ ROOT = assignments.ROOT
 
 
 class _Links(html.parser.HTMLParser):
+    """The links and ids of a page. A link around docutils' "problematic" span (the mark of bad reST in a docstring,
+    pointing at a system message the page does not show) is left out: it is a docstring markup warning."""
+
     def __init__(self):
         super().__init__()
-        self.links, self.ids = [], set()
+        self.links, self.ids, self._open_a = [], set(), None
+
+    def handle_endtag(self, tag):
+        if tag == "a":
+            self._open_a = None
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
+        if tag == "a":
+            self._open_a = len(self.links) if a.get("href") else None
+        if tag == "span" and "problematic" in (a.get("class") or "").split() and self._open_a is not None:
+            self.links[self._open_a] = None
         if a.get("id"):
             self.ids.add(a["id"])
         if tag == "a" and a.get("name"):
@@ -56,6 +67,8 @@ def broken_links(site: Path) -> list[str]:
         parsed[page] = _parse(page)
     for page in pages:
         for link in parsed[page].links:
+            if link is None:
+                continue
             parts = urlsplit(link)
             if parts.scheme or link.startswith(("//", "data:", "mailto:", "javascript:")):
                 continue

@@ -101,6 +101,7 @@ def test_build_writes_student_and_instructor_versions(built):
             assert call not in before, f"{path.name}: {call} prints an answer before the first exercise"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", [p.name for p in TUTORIALS], ids=lambda n: n[:2])
 def test_student_notebook_runs_and_reports_every_exercise_unsolved(built, name, tmp_path, monkeypatch):
     monkeypatch.setenv("HRL_EDU_BUDGET", "smoke")
@@ -148,6 +149,7 @@ def _break(nb):
                            "source": "raise RuntimeError('a student cell that raises')"})
 
 
+@pytest.mark.slow
 def test_grading_scores_solved_partly_solved_and_broken_submissions(built, tmp_path):
     subs = tmp_path / "submissions"
     all_answers = {"t00_go_to_goal_answer", "t00_sparse_reward_answer", "t00_random_reach_answer"}
@@ -179,6 +181,7 @@ def test_grading_scores_solved_partly_solved_and_broken_submissions(built, tmp_p
         assert "t00_go_to_goal" in (out / "feedback" / student / "summary.md").read_text()
 
 
+@pytest.mark.slow
 def test_grading_stops_a_notebook_at_its_time_limit(built, tmp_path):
     subs = tmp_path / "submissions"
     _write(subs, "slow", _submission(built))

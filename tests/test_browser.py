@@ -128,16 +128,19 @@ def test_knob_is_drawn_on_first_render_and_redrawn_when_moved(lab, browser, name
         page.wait_for_function("""() => { const s = window.jupyterapp.shell.currentWidget.sessionContext;
                                           return s.session && s.session.kernel && s.session.kernel.status === 'idle'; }""",
                                timeout=180_000)
+        # JupyterLab restores the tabs of earlier tests (hidden): look inside this notebook's panel only
+        panel = page.evaluate("() => window.jupyterapp.shell.currentWidget.id")
+        scope = f'[id="{panel}"]'
         page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
-        figure = "img.hrl-edu-figure"
+        figure = f"{scope} img.hrl-edu-figure"
         page.wait_for_selector(figure, state="attached", timeout=WAIT_S * 1000)
-        page.wait_for_function(f"() => ({PIXELS})('{figure}') !== null", timeout=60_000)
+        page.wait_for_function(f"(sel) => ({PIXELS})(sel) !== null", arg=figure, timeout=60_000)
         first = page.evaluate(PIXELS, figure)
         page.screenshot(path=str(tmp_path / f"{name}_first.png"))
         assert first[1] > 0.02 * first[2] * first[3], f"{name}: the knob's figure is blank on first render: {first}"
 
-        handle = page.locator(".hrl-edu-slider .noUi-handle").first
-        readout = page.locator(".hrl-edu-slider .widget-readout").first
+        handle = page.locator(f"{scope} .hrl-edu-slider .noUi-handle").first
+        readout = page.locator(f"{scope} .hrl-edu-slider .widget-readout").first
         before = readout.inner_text()
         handle.scroll_into_view_if_needed()
         page.wait_for_timeout(500)
@@ -147,14 +150,14 @@ def test_knob_is_drawn_on_first_render_and_redrawn_when_moved(lab, browser, name
         page.mouse.down()
         page.mouse.move(x - 60, y, steps=6)   # every knob starts at its right end or in the middle: drag left
         page.mouse.up()
-        changed = f"(h) => {{ const p = ({PIXELS})('{figure}'); return p && p[0] !== h; }}"
+        changed = f"([sel, h]) => {{ const p = ({PIXELS})(sel); return p && p[0] !== h; }}"
         try:
-            page.wait_for_function(changed, arg=first[0], timeout=30_000)
+            page.wait_for_function(changed, arg=[figure, first[0]], timeout=30_000)
         except Exception:   # the drag did not take: move the same handle with the keyboard, as a user can
             handle.focus()
             for _ in range(5):
                 page.keyboard.press("ArrowLeft")
-            page.wait_for_function(changed, arg=first[0], timeout=120_000)
+            page.wait_for_function(changed, arg=[figure, first[0]], timeout=120_000)
         page.screenshot(path=str(tmp_path / f"{name}_moved.png"))
         after = page.evaluate(PIXELS, figure)
         assert readout.inner_text() != before, f"{name}: the slider's value did not change ({before})"

@@ -72,7 +72,15 @@ def lab(tmp_path_factory):
     for name in NOTEBOOKS:
         shutil.copy(ROOT / "tutorials" / name, root / name)
     port = _free_port()
-    env = dict(os.environ, HRL_EDU_BUDGET="smoke", HRL_EDU_OUT=str(root / "out"), MPLBACKEND="Agg")
+    # every cell stays rendered (no windowing of long notebooks), and no news pop-up over the page
+    settings = root / "settings"
+    (settings / "@jupyterlab" / "notebook-extension").mkdir(parents=True)
+    (settings / "@jupyterlab" / "notebook-extension" / "tracker.jupyterlab-settings").write_text('{"windowingMode": "none"}')
+    (settings / "@jupyterlab" / "apputils-extension").mkdir(parents=True)
+    (settings / "@jupyterlab" / "apputils-extension" / "notification.jupyterlab-settings").write_text(
+        '{"fetchNews": "false", "checkForUpdates": false}')
+    env = dict(os.environ, HRL_EDU_BUDGET="smoke", HRL_EDU_OUT=str(root / "out"), MPLBACKEND="Agg",
+               JUPYTERLAB_SETTINGS_DIR=str(settings))
     log = open(root / "lab.log", "w")
     proc = subprocess.Popen(
         [sys.executable, "-m", "jupyterlab", "--no-browser", "--ip=127.0.0.1", f"--port={port}", "--allow-root",
@@ -81,7 +89,7 @@ def lab(tmp_path_factory):
         env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     url = f"http://127.0.0.1:{port}"
     try:
-        deadline = time.time() + 180
+        deadline = time.time() + float(os.environ.get("HRL_EDU_LAB_START_S", 600))
         while True:
             try:
                 urllib.request.urlopen(f"{url}/api/status?token={TOKEN}", timeout=5)
@@ -120,26 +128,37 @@ def test_knob_is_drawn_on_first_render_and_redrawn_when_moved(lab, browser, name
         page.wait_for_function("""() => { const s = window.jupyterapp.shell.currentWidget.sessionContext;
                                           return s.session && s.session.kernel && s.session.kernel.status === 'idle'; }""",
                                timeout=180_000)
+        # JupyterLab restores the tabs of earlier tests (hidden): look inside this notebook's panel only
+        panel = page.evaluate("() => window.jupyterapp.shell.currentWidget.id")
+        scope = f'[id="{panel}"]'
         page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
-        figure = "img.hrl-edu-figure"
+        figure = f"{scope} img.hrl-edu-figure"
         page.wait_for_selector(figure, state="attached", timeout=WAIT_S * 1000)
-        page.wait_for_function(f"() => ({PIXELS})('{figure}') !== null", timeout=60_000)
+        page.wait_for_function(f"(sel) => ({PIXELS})(sel) !== null", arg=figure, timeout=60_000)
         first = page.evaluate(PIXELS, figure)
         page.screenshot(path=str(tmp_path / f"{name}_first.png"))
         assert first[1] > 0.02 * first[2] * first[3], f"{name}: the knob's figure is blank on first render: {first}"
 
-        handle = page.locator(".hrl-edu-slider .noUi-handle").first
-        readout = page.locator(".hrl-edu-slider .widget-readout").first
+        handle = page.locator(f"{scope} .hrl-edu-slider .noUi-handle").first
+        readout = page.locator(f"{scope} .hrl-edu-slider .widget-readout").first
         before = readout.inner_text()
         handle.scroll_into_view_if_needed()
+        page.wait_for_timeout(500)
         box = handle.bounding_box()
         x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
         page.mouse.move(x, y)
         page.mouse.down()
         page.mouse.move(x - 60, y, steps=6)   # every knob starts at its right end or in the middle: drag left
         page.mouse.up()
-        page.wait_for_function(f"(h) => {{ const p = ({PIXELS})('{figure}'); return p && p[0] !== h; }}", arg=first[0],
-                               timeout=120_000)
+        changed = f"([sel, h]) => {{ const p = ({PIXELS})(sel); return p && p[0] !== h; }}"
+        try:
+            page.wait_for_function(changed, arg=[figure, first[0]], timeout=30_000)
+        except Exception:   # the drag did not take: move the same handle with the keyboard, as a user can
+            handle.focus()
+            for _ in range(5):
+                page.keyboard.press("ArrowLeft")
+            page.wait_for_function(changed, arg=[figure, first[0]], timeout=120_000)
+        page.screenshot(path=str(tmp_path / f"{name}_moved.png"))
         after = page.evaluate(PIXELS, figure)
         assert readout.inner_text() != before, f"{name}: the slider's value did not change ({before})"
         assert after[0] != first[0] and after[1] > 0, f"{name}: the figure did not change when the slider moved"

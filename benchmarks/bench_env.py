@@ -2,7 +2,7 @@
 
     python benchmarks/bench_env.py [--steps 20000] [--frames 200]
 
-Targets (issue 2): point mass >= 10,000 steps/s in one process; >= 100 frames/s at 320x240 in software GL.
+Targets: point mass >= 10,000 steps/s in one process; >= 100 frames/s at 320x240 in software GL.
 """
 
 import argparse

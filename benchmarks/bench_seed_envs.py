@@ -10,7 +10,7 @@ For every env in ENV_IDS (and the reference ``Ant-v5``):
 * render rate at 320x240 with the cheap settings (no shadows or reflections);
 * a random-policy mp4 in ``--video-dir`` (``--video-steps`` actions, ``--video-fps`` frames/s).
 
-Target (issue): an Ant task's step within 2x of Ant-v5's step cost.
+Target: an Ant task's step within 2x of Ant-v5's step cost.
 """
 
 from __future__ import annotations

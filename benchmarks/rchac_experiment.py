@@ -61,7 +61,7 @@ TASKS = {
     "Point": ("PointFourRooms-v0", 40_000, 5_000, {"regularisation.interval": "20"}),
     # the learnability setting of UR5 (tutorial 04): time scales 25,25, noise 0.1, 300 updates of 256
     "UR5": ("UR5Reacher-v0", 50_000, 5_000, {**tuned("UR5Reacher-v0"), "regularisation.interval": "20"}),
-    # 50-step episodes: I = 100 (the default) gives 6 updates of phi in 600 episodes; H 10,5, 20 updates of 256
+    # 50-step episodes: I = 100 (the report's default) gives 6 updates of phi in 600 episodes; H 10,5, 20 updates of 256
     "Causal": ("CausalDependency-v0", 30_000, 2_500, tuned("CausalDependency-v0")),
 }
 #: variant -> (algorithm, overrides)

@@ -1119,7 +1119,7 @@ TASK_PRESETS: dict[str, dict[str, dict]] = {
                  "atomic_noise": 0.2, "subgoal_noise": 0.2, "random_action_prob": 0.3},
         "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
         # (20, 25): 20 primitive steps per subgoal, 25 subgoals = the 500-step episode. 100 updates of 256
-        # per episode (0.2 per env step), the earlier try's setting. Measured (data/runs/learn_ant_s0, heavy
+        # per episode (0.2 per env step). Measured (data/runs/learn_ant_s0, heavy
         # body, raw inputs): NOT learned, greedy success 0 at all 18 evaluations up to 180k steps; level 0
         # never reaches a subgoal (its torques saturate at +-1 and the ant stands still; tutorial 04).
         # The set-up that learns is not a preset, because two of its settings are the env's:
@@ -1138,7 +1138,7 @@ TASK_PRESETS: dict[str, dict[str, dict]] = {
                  "random_action_prob": 0.2},
         # Levy's UR5 time scales (25 x 25 = 625 >= the 600-step episode); noise 0.1 on both levels (Levy's
         # atomic noise; his subgoal noise is 0.03, not tried here). 300 updates of 256 per episode instead of
-        # HAC's 40 of 1024 (0.5 updates per env step): in an earlier try, 40 of 1024 stayed <= 0.2 greedy
+        # HAC's 40 of 1024 (0.5 updates per env step): with 40 of 1024 it stayed <= 0.2 greedy
         # success at 60k steps. Measured (data/runs/learn_ur5_s0, _s1): learned, greedy success 0.85 and 0.50 at
         # 100k steps, both seeds peaking at 0.85 (at 70k-100k).
         "tuned": {"time_scales": (25, 25), "atomic_noise": 0.1, "subgoal_noise": 0.1, "updates_per_episode": 300},
@@ -1148,7 +1148,7 @@ TASK_PRESETS: dict[str, dict[str, dict]] = {
         "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
         # (10, 5): 10 rod moves of <= 0.05 reach a subgoal 0.5 away (the goal area's diagonal is 0.57); 5
         # subgoals fill the 50-step episode (button first, then the goal). 20 updates of 256 per 50-step
-        # episode (0.4 updates per env step; UR5's 300 per 600 is 0.5), the earlier try's setting. Measured
+        # episode (0.4 updates per env step; UR5's 300 per 600 is 0.5). Measured
         # (data/runs/learn_causal_s0, raw inputs): NOT learned, greedy success 0-0.05 up to 100k steps; level 0
         # reaches 0.95 of its subgoals but the top level proposes the caged goal, never the button.
         # ddpg.normalise_inputs: the rod, goal and button positions vary by +-0.2 around (0.92, 0.25), so raw

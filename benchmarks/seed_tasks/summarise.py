@@ -70,7 +70,8 @@ def summarise_sweep(sweep: Path) -> tuple[list[str], Path | None]:
             done += run["status"] == "done"
             s = np.array([r["eval_success_rate"] for r in rows])
             x = np.array([r["env_steps"] for r in rows])
-            last.append(f"{s[-1]:.2f}")
+            # an unfinished run says where it stopped
+            last.append(f"{s[-1]:.2f}" if run["status"] == "done" else f"{s[-1]:.2f} (at {x[-1] / 1000:.0f}k)")
             best.append(f"{s.max():.2f}")
             hit = np.flatnonzero(s >= target)
             reach.append(f"{x[hit[0]] / 1000:.0f}k" if hit.size else "-")

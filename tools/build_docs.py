@@ -124,7 +124,9 @@ def build(out: Path, execute: bool = True, budget: str | None = None, assignment
     for name, student in built.items():
         shutil.copy(student, src / "tutorials" / f"{name}.ipynb")
     with tempfile.TemporaryDirectory(prefix="hrl-edu-docs-") as tmp:
-        env = assignments.tool_env(HRL_EDU_OUT=tmp, MPLBACKEND="Agg", HRL_EDU_DOCS_EXECUTE="force" if execute else "off")
+        # no MPLBACKEND here: the kernels keep the inline backend, so the pages get their plots
+        env = assignments.tool_env(HRL_EDU_OUT=tmp, HRL_EDU_DOCS_EXECUTE="force" if execute else "off")
+        env.pop("MPLBACKEND", None)
         if budget:
             env["HRL_EDU_BUDGET"] = budget
         env.setdefault("HRL_EDU_BUDGET", "standard")

@@ -10,7 +10,7 @@ STAMP       := $(VENV)/.hrl-edu-installed
 LAB_EXTRAS  ?= robotics
 TEST_EXTRAS ?= dev,robotics,ray
 
-.PHONY: lab test test-fast demo bench strip lint doctor clean assignments grade docs
+.PHONY: lab test test-fast demo bench strip lint doctor clean assignments grade docs test-browser
 
 $(VENV)/bin/python:
 	$(PYTHON) -m venv $(VENV)
@@ -31,6 +31,10 @@ lab: $(LAB_STAMP)
 ## test: the whole suite, notebooks and slow learning checks included, at the smoke budget
 test: $(STAMP)
 	HRL_EDU_BUDGET=smoke $(BIN)/python -m pytest
+
+## test-browser: the tutorials' knobs in JupyterLab + headless Chromium (needs Debian's chromium; not in `make test`)
+test-browser: $(STAMP)
+	HRL_EDU_BUDGET=smoke HRL_EDU_BROWSER=1 $(BIN)/python -m pytest tests/test_browser.py
 
 ## test-fast: unit tests only (no notebooks, no slow learning checks)
 test-fast: $(STAMP)

@@ -152,12 +152,11 @@ def _levels(row: dict) -> list[int]:
     return sorted({int(k[1 : k.index("_")]) for k in row if k[0] == "l" and k[1 : k.find("_")].isdigit()})
 
 
-def readings(row: dict, horizons: dict[int, float] | None = None) -> list[str]:
+def readings(row: dict) -> list[str]:
     """One line per level reading its instruments in ``row`` (a metrics.csv row), worst symptom first.
 
-    ``horizons``: ``{level: H_i}`` (kept for callers; the thresholds below are absolute: a random action
-    instead of the policy's costs about one step's reward, -1, whatever H is, so ``q_sens`` < 0.05 means
-    the critic barely tells them apart).
+    The thresholds are absolute: a random action instead of the policy's costs about one step's reward
+    (-1) whatever H is, so ``q_sens`` < 0.05 means the critic barely tells them apart.
     """
     lines = []
     levels = _levels(row)
@@ -245,7 +244,6 @@ def diagnose(run_dir: str | Path) -> str:
             f"{run_dir}/metrics.csv has no instruments (l0_sat, l0_q_sens, ...): it was made by an older "
             "hrl-edu or by an algorithm without HAC's levels"
         )
-    horizons = _horizons(run_dir)
     picks = sorted({0, len(rows) // 2, len(rows) - 1})
     lines = [f"run {run_dir}: {len(rows)} evaluations, last at {int(rows[-1]['env_steps'])} env steps, "
              f"greedy success {rows[-1].get('eval_success_rate', float('nan')):.2f}"]
@@ -256,19 +254,8 @@ def diagnose(run_dir: str | Path) -> str:
             vals = [r.get(f"l{i}_{k}", float("nan")) for k in have] + [r.get(f"l{i + 1}_subgoal_success", float("nan"))]
             lines.append(f"{int(r['env_steps']):>10} {i:>5} " + " ".join(f"{float(v):>10.3f}" for v in vals))
     lines.append("reading (last evaluation):")
-    lines += ["  " + line for line in readings(rows[-1], horizons)]
+    lines += ["  " + line for line in readings(rows[-1])]
     return "\n".join(lines)
-
-
-def _horizons(run_dir: Path) -> dict[int, float]:
-    import json
-
-    try:
-        cfg = json.loads((run_dir / "config.json").read_text())
-        scales = cfg["sections"]["hac"]["time_scales"]
-        return {i: float(h) for i, h in enumerate(scales)}
-    except (OSError, KeyError, TypeError, ValueError):
-        return {}
 
 
 def plot_instruments(runs: dict[str, str | Path], level: int = 0, keys=("eval_success_rate", "sat", "q_sens",

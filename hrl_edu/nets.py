@@ -94,7 +94,9 @@ class InputNorm(nn.Module):
 
     Why: a raw ant state mixes absolute positions (|x| up to 12), angles and joint speeds; the
     first layer then sees inputs whose scales differ by 10-100x, and a tanh actor fed large
-    inputs saturates early. The statistics are *buffers* (saved in ``state_dict``, moved by
+    inputs saturates early. ``eps`` is a floor added to the *variance* (default 0.01): an input whose
+    standard deviation is below 0.1 is scaled up at most 10x (OpenAI's HER instead floors the standard
+    deviation at 0.01). The statistics are *buffers* (saved in ``state_dict``, moved by
     ``.to``), updated by the learner from each training batch (:meth:`update`: Chan et al.'s
     parallel merge of count, mean, M2), so they estimate the replay buffer's distribution.
     One instance is shared by a learner's actor and critics, so they always see the same

@@ -63,6 +63,14 @@ def bootstrap_ci(values: Sequence[float], n_boot: int = 10_000, seed: int = 0, l
     return float(lo), float(hi)
 
 
+def _two_groups(a, b, level: float) -> tuple[np.ndarray, np.ndarray]:
+    """The non-NaN values of two groups as float arrays, after checking ``level``."""
+    if not 0 < level < 1:
+        raise ValueError(f"level must be in (0, 1); got {level}")
+    x, y = (np.asarray(v, dtype=float).ravel() for v in (a, b))
+    return x[~np.isnan(x)], y[~np.isnan(y)]
+
+
 def bootstrap_diff_ci(a: Sequence[float], b: Sequence[float], n_boot: int = 10_000, seed: int = 0,
                       level: float = 0.95) -> tuple[float, float]:
     """Percentile bootstrap interval of ``mean(a) - mean(b)`` for two independent groups (e.g. seeds of two
@@ -70,10 +78,7 @@ def bootstrap_diff_ci(a: Sequence[float], b: Sequence[float], n_boot: int = 10_0
 
     With 3 seeds per group the interval is optimistic (few distinct resamples); read it beside the values.
     """
-    if not 0 < level < 1:
-        raise ValueError(f"level must be in (0, 1); got {level}")
-    x, y = (np.asarray(v, dtype=float).ravel() for v in (a, b))
-    x, y = x[~np.isnan(x)], y[~np.isnan(y)]
+    x, y = _two_groups(a, b, level)
     if len(x) < 2 or len(y) < 2:
         return float("nan"), float("nan")
     rng = np.random.default_rng(seed)
@@ -140,10 +145,7 @@ def welch_diff_ci(a: Sequence[float], b: Sequence[float], level: float = 0.95) -
     (``tests/test_stats_coverage.py`` measures both on synthetic data). Fewer than two values in a group:
     (nan, nan); both groups constant: (d, d).
     """
-    if not 0 < level < 1:
-        raise ValueError(f"level must be in (0, 1); got {level}")
-    x, y = (np.asarray(v, dtype=float).ravel() for v in (a, b))
-    x, y = x[~np.isnan(x)], y[~np.isnan(y)]
+    x, y = _two_groups(a, b, level)
     if len(x) < 2 or len(y) < 2:
         return float("nan"), float("nan")
     d = float(x.mean() - y.mean())

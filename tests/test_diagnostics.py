@@ -48,13 +48,14 @@ def test_level_instruments_see_a_saturated_actor_and_a_blind_critic():
         learner.critic.net[-1].weight.fill_(0.0)
     sat = diag.level_instruments(learner, batch, np.random.default_rng(1))
     assert sat["sat"] == 1.0
+    assert abs(sat["q_sens"]) < 1e-6  # the critic no longer sees the action: Q(pi) = Q(random)
     assert sat["r0_ha"] == 1.0
 
 
 def test_readings_name_the_symptoms():
     row = {"l0_sat": 0.94, "l0_q_sens": 0.0001, "l0_logit_out6": 0.7, "l0_r0_hg": 0.96, "l0_r0pos_hg": 0.96,
            "l1_sat": 0.1, "l1_q_sens": 2.0, "l1_subgoal_success": 0.01}
-    lines = diag.readings(row, {0: 20.0, 1: 25.0})
+    lines = diag.readings(row)
     assert lines[0].startswith("level 0: saturated: 94% of actions at the bound")
     assert "ignores the action" in lines[0] and "already reached" in lines[0] and "reaches 1%" in lines[0]
     assert lines[1].startswith("level 1: no symptom")
@@ -153,16 +154,25 @@ def test_l0_goal_horizon_relabels_across_attempts():
     n_ha = int(np.sum(l0["kind"] == "hindsight_action"))
     assert hg.sum() == 4 * n_ha
     # some hindsight goal lies further ahead than one attempt (5 steps) could reach
-    sub = env.unwrapped.project_to_subgoal
-    ha_next = sub(l0["next_obs"][l0["kind"] == "hindsight_action"])
-    later = [np.flatnonzero(np.all(np.isclose(ha_next, g), axis=1)) for g in l0["goal"][hg]]
-    src = [np.flatnonzero(np.all(np.isclose(l0["obs"][l0["kind"] == "hindsight_action"], o), axis=1))[0]
-           for o in l0["obs"][hg]]
-    gaps = [lat[0] - s for lat, s in zip(later, src, strict=True) if len(lat)]
-    assert max(gaps) >= 5
-    # off (HAC): goals only from the same attempt
+    assert max(_goal_gaps(env, l0)) >= 5  # some hindsight goal lies beyond one attempt (5 steps)
+    # off (HAC): every hindsight goal comes from the same attempt, at most 4 steps ahead
     agent0 = hac.HAC(env, hac.HACConfig(levels=2, time_scales=(5, 10)), DDPGConfig(), seed=0)
-    assert np.sum(hac.episode_transitions(agent0, env, seed=0)[0]["kind"] == "hindsight_goal") > 0
+    gaps0 = _goal_gaps(env, hac.episode_transitions(agent0, env, seed=0)[0])
+    assert gaps0 and max(gaps0) <= 4
+
+
+def _goal_gaps(env, l0):
+    """Steps from each level-0 hindsight-goal row's state to the step whose next state achieved its goal."""
+    ha = l0["kind"] == "hindsight_action"
+    ha_next = env.unwrapped.project_to_subgoal(l0["next_obs"][ha])
+    gaps = []
+    for o, g in zip(l0["obs"][l0["kind"] == "hindsight_goal"], l0["goal"][l0["kind"] == "hindsight_goal"], strict=True):
+        src = np.flatnonzero(np.all(np.isclose(l0["obs"][ha], o), axis=1))[0]
+        hit = np.flatnonzero(np.all(np.isclose(ha_next, g), axis=1))
+        hit = hit[hit >= src]
+        if len(hit):
+            gaps.append(int(hit[0] - src))
+    return gaps
 
 
 def test_hac_diagnostics_do_not_change_the_run_and_reach_metrics(tmp_path):
@@ -216,6 +226,8 @@ def test_ant_variants():
         obs, _ = near.reset(seed=seed)
         d = np.linalg.norm(obs["desired_goal"][:2] - obs["achieved_goal"][:2])
         assert 1.0 - 1e-9 <= d <= 2.0 + 1e-9
+    obs, _ = near.reset(seed=0, options={"goal": [5.0, 5.0, 0.5]})  # a given goal is not moved
+    np.testing.assert_allclose(obs["desired_goal"], [5.0, 5.0, 0.5])
     with pytest.raises(ValueError, match="body"):
         envs.make("hrl_edu/AntReacher-v0", body="light")
     with pytest.raises(ValueError, match="subgoal"):
@@ -279,11 +291,12 @@ def test_warm_resume_continues_a_run_that_lost_its_replay_buffers(tmp_path):
     with pytest.raises(FileNotFoundError, match="resume.pt"):
         train.train("hac", "hrl_edu/PointFourRooms-v0", steps=1200, out=out, resume=True, progress=False)
     before = train.load_run(out).agent.levels[0].learner.actor.net[0].weight.clone()
+    at = int(train.read_metrics(out)[-1]["env_steps"])
     train.train("hac", "hrl_edu/PointFourRooms-v0", steps=1200, out=out, resume="warm", progress=False)
     rows = train.read_metrics(out)
     assert rows[0]["env_steps"] <= 600 < rows[-1]["env_steps"] >= 1200
     cfg = json.loads((out / "config.json").read_text())
-    assert cfg["warm_restarts"][0]["env_steps"] == int(rows[1]["env_steps"]) or cfg["warm_restarts"][0]["env_steps"] <= 600
+    assert [w["env_steps"] for w in cfg["warm_restarts"]] == [at]
     after = train.load_run(out).agent.levels[0].learner.actor.net[0].weight
     assert not torch.equal(before, after)  # it went on learning from the loaded weights
 

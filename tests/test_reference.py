@@ -20,7 +20,19 @@ def test_every_cited_section_exists():
     assert len(cited) >= 10, f"only {len(cited)} citations found: is the pattern still matching?"
 
 
-def test_no_file_cites_the_missing_algorithms_page():
-    here = Path(__file__).name
-    bad = [str(p.relative_to(ROOT)) for p in FILES if p.name != here and "ALGORITHMS.md" in p.read_text(errors="replace")]
-    assert not bad, f"these cite ALGORITHMS.md, which is not in the repository: {bad}"
+#: markdown files the project writes (tools/grade.py's per-student feedback), not pages it ships
+GENERATED = {"summary.md"}
+
+
+def test_every_cited_markdown_page_is_in_the_repository():
+    """A markdown page cited by name (a reference, a README) must be a file of the project. A citation of a
+    page that is not here sends a reader nowhere."""
+    here = {p.name for p in ROOT.rglob("*.md") if ".venv" not in p.parts and "build" not in p.parts}
+    here |= GENERATED
+    bad = []
+    for path in FILES:
+        text = path.read_text(errors="replace")
+        for m in re.finditer(r"(?<![\w/.:-])((?:[\w.-]+/)*([A-Za-z][\w-]*\.md))\b", text):  # not inside a URL
+            if m.group(2) not in here:
+                bad.append(f"{path.relative_to(ROOT)}: {m.group(1)}")
+    assert not bad, f"these cite pages the repository does not have: {sorted(set(bad))}"

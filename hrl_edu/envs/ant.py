@@ -223,9 +223,15 @@ class AntReacherEnv(_AntEnv):
         r = self.goal_range
         return np.append(self.np_random.uniform(-r, r, size=2), self._goal_z())
 
+    def reset(self, *, seed=None, options=None):
+        # a goal given in options is kept as given: goal_distance only places sampled goals
+        self._goal_given = bool(options and "goal" in options)
+        return super().reset(seed=seed, options=options)
+
     def _reset_state(self, goal):
         r = self.goal_range
-        if self.goal_distance is not None:  # start anywhere; move the goal to lo..hi from it
+        if self.goal_distance is not None and not getattr(self, "_goal_given", False):
+            # start anywhere; move the goal to lo..hi from it
             lo, hi = self.goal_distance
             while True:
                 xy = self.np_random.uniform(-r, r, size=2)

@@ -184,7 +184,7 @@ def readings(row: dict) -> list[str]:
         # are often bang-bang): competence first = subgoals reached below the top, success at the top
         competence = above if i < levels[-1] else row.get("eval_success_rate")
         if competence is not None and not np.isnan(float(competence)) and float(competence) >= 0.5:
-            what = "of level {}'s subgoals".format(i + 1) if i < levels[-1] else "greedy success"
+            what = f"of level {i + 1}'s subgoals" if i < levels[-1] else "greedy success"
             parts = [f"{k} {get(k):.2f}" for k in ("sat", "q_sens", "logit_out6", "r0_hg") if get(k) is not None]
             lines.append(f"level {i}: works ({float(competence):.0%} {what}; " + ", ".join(parts) + ")")
         elif problems:

@@ -32,9 +32,9 @@ lab: $(LAB_STAMP)
 test: $(STAMP)
 	HRL_EDU_BUDGET=smoke $(BIN)/python -m pytest
 
-## test-browser: the tutorials' knobs in JupyterLab + headless Chromium (needs Debian's chromium; not in `make test`)
+## test-browser: only the tutorials' knobs in JupyterLab + headless Chromium (needs Debian's chromium; part of `make test`)
 test-browser: $(STAMP)
-	HRL_EDU_BUDGET=smoke HRL_EDU_BROWSER=1 $(BIN)/python -m pytest tests/test_browser.py
+	HRL_EDU_BUDGET=smoke $(BIN)/python -m pytest tests/test_browser.py
 
 ## test-fast: unit tests only (no notebooks, no slow learning checks)
 test-fast: $(STAMP)

@@ -25,11 +25,13 @@ TOKEN = "hrl-edu-browser-test"
 WAIT_S = float(os.environ.get("HRL_EDU_BROWSER_WAIT", 600))  # a notebook's cells, run by the browser, at the smoke budget
 NOTEBOOKS = ["08_hsac_dcl.ipynb", "05_curiosity.ipynb", "03_hierarchical_actor_critic.ipynb"]
 
-# Not part of `make test`: on a loaded 2-core machine JupyterLab in headless Chromium timed out in 2 of 3 runs
-# (it passed 3 of 3 on a quiet one). `make test-browser` runs it (HRL_EDU_BROWSER=1).
+# Part of `make test`. Each notebook opens in a workspace of its own: sharing one, JupyterLab restored the earlier
+# tests' tabs and a hidden one could become the current widget (the cause of the time-outs once seen on a loaded
+# machine). HRL_EDU_BROWSER=0 leaves it out; `make test-browser` runs it alone.
 pytestmark = [pytest.mark.slow,
-              pytest.mark.skipif(os.environ.get("HRL_EDU_BROWSER") != "1",
-                                 reason="the browser test runs with `make test-browser` (HRL_EDU_BROWSER=1)")]
+              pytest.mark.skipif(os.environ.get("HRL_EDU_BROWSER") == "0",
+                                 reason="HRL_EDU_BROWSER=0 leaves the browser test out")]
+
 
 # the figure image's pixels: a hash, the count of non-white pixels, and its size
 PIXELS = """(sel) => {
@@ -126,13 +128,16 @@ def browser(lab):
 def test_knob_is_drawn_on_first_render_and_redrawn_when_moved(lab, browser, name, tmp_path):
     page = browser.new_page(viewport={"width": 1400, "height": 1000})
     try:
-        page.goto(f"{lab}/lab/tree/{name}?token={TOKEN}")
-        page.wait_for_function("() => window.jupyterapp && window.jupyterapp.shell.currentWidget"
-                               " && window.jupyterapp.shell.currentWidget.sessionContext", timeout=120_000)
+        # a workspace of its own, reset: JupyterLab would otherwise restore the earlier tests' tabs and could make
+        # one of them the current widget
+        page.goto(f"{lab}/lab/workspaces/{name[:2]}/tree/{name}?reset&token={TOKEN}")
+        page.wait_for_function("""(name) => { const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;
+                                  return w && w.sessionContext && w.context && w.context.path.endsWith(name); }""",
+                               arg=name, timeout=120_000)
         page.wait_for_function("""() => { const s = window.jupyterapp.shell.currentWidget.sessionContext;
                                           return s.session && s.session.kernel && s.session.kernel.status === 'idle'; }""",
                                timeout=180_000)
-        # JupyterLab restores the tabs of earlier tests (hidden): look inside this notebook's panel only
+        # look inside this notebook's panel only
         panel = page.evaluate("() => window.jupyterapp.shell.currentWidget.id")
         scope = f'[id="{panel}"]'
         page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")

@@ -391,7 +391,8 @@ def run_job(job: dict) -> dict:
 
 
 def run_state(run_dir: Path, steps: int) -> tuple[str, int]:
-    """``(state, env_steps)`` of a run directory: ``done`` (trained to ``steps``), ``resume`` (has resume.pt),
+    """``(state, env_steps)`` of a run directory: ``done`` (its metrics reach ``steps``, and a checkpoint, if
+    there is one, is of that step), ``resume`` (has resume.pt),
     ``warm`` (a checkpoint and metrics at the same step but no resume.pt, as in a fresh clone: continued
     with empty replay buffers, see :func:`hrl_edu.train.train`), ``restart`` (something there but nothing
     to continue from) or ``fresh`` (nothing there)."""
@@ -405,7 +406,9 @@ def run_state(run_dir: Path, steps: int) -> tuple[str, int]:
             last = int(rows[-1]["env_steps"]) if rows else 0
         except (OSError, ValueError, KeyError):
             last = 0
-    if last >= steps and ckpt.exists() and _checkpoint_steps(ckpt) == last:
+    # trained to the end: with its final checkpoint, or with none (a finished run whose checkpoint was pruned before
+    # shipping keeps its metrics and must not be trained again)
+    if last >= steps and (not ckpt.exists() or _checkpoint_steps(ckpt) == last):
         return "done", last
     if res.exists() and cfg.exists():
         return "resume", last

@@ -2,6 +2,7 @@
 
 import csv
 import json
+import shutil
 import math
 import os
 import signal
@@ -101,6 +102,13 @@ def test_run_state(local_sweep, tmp_path):
     (tmp_path / "half").mkdir()
     (tmp_path / "half" / "config.json").write_text("{}")  # killed before its first evaluation
     assert sweep.run_state(tmp_path / "half", 200) == ("restart", 0)
+    # a finished run whose checkpoints were pruned before shipping stays done: it is not trained again
+    pruned = tmp_path / "pruned"
+    shutil.copytree(out / GOOD[0], pruned)
+    for name in ("checkpoint.pt", "resume.pt"):
+        (pruned / name).unlink(missing_ok=True)
+    assert sweep.run_state(pruned, 200) == ("done", 200)
+    assert sweep.run_state(pruned, 400) == ("restart", 200)  # but nothing to continue a longer budget from
 
 
 @pytest.mark.slow  # starting a local Ray takes 20-40 s

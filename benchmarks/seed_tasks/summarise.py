@@ -88,8 +88,52 @@ def summarise_sweep(sweep: Path) -> tuple[list[str], Path | None]:
     png = DATA / f"{sweep.name}.png"
     fig.savefig(png, dpi=110)
     plt.close(fig)
+    lines += comparisons(sweep, manifest)
     lines += ["", f"![{sweep.name}]({png.name})", ""]
     return lines, png
+
+
+def _base(config: dict, configs: list[dict]) -> dict | None:
+    """The config this one adds settings to: the largest other config whose settings it contains (else the
+    sweep's first config), so that each difference is one fix measured against what it was added to."""
+    items = set(config.items())
+    subsets = [c for c in configs if c != config and set(c.items()) < items]
+    if subsets:
+        return max(subsets, key=len)
+    return configs[0] if configs and configs[0] != config else None
+
+
+def comparisons(sweep: Path, manifest: dict) -> list[str]:
+    """Per config: final greedy success minus its base config's, Welch's 95% interval over the finished seeds."""
+    from hrl_edu.report import verdict, welch_diff_ci
+    from hrl_edu.train import read_metrics
+
+    finals: dict[tuple, list[float]] = {}
+    as_given: dict[tuple, dict] = {}  # the config in the spec's order, for its label
+    for run in manifest["runs"]:
+        d = sweep / run["name"]
+        if run["status"] == "done" and (d / "metrics.csv").exists():
+            key = tuple(sorted(run["config"].items()))
+            finals.setdefault(key, []).append(float(read_metrics(d)[-1]["eval_success_rate"]))
+            as_given[key] = run["config"]
+    configs = [as_given[k] for k in finals]
+    if len(configs) < 2:
+        return []
+    lines = ["", "Each config against the one it adds settings to: final greedy success, difference of means with "
+             "Welch's 95% interval over the finished seeds (`hrl_edu.report.welch_diff_ci`).", "",
+             "| config | against | n | mean ± sd | base n | base mean ± sd | difference [95% interval] | verdict |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for config in configs:
+        base = _base(config, configs)
+        if base is None:
+            continue
+        a, b = finals[tuple(sorted(config.items()))], finals[tuple(sorted(base.items()))]
+        lo, hi = welch_diff_ci(a, b)
+        sd = lambda v: float(np.std(v, ddof=1)) if len(v) > 1 else float("nan")  # noqa: E731
+        diff = f"{np.mean(a) - np.mean(b):+.2f} [{lo:+.2f}, {hi:+.2f}]" if np.isfinite(lo) else "(needs 2 seeds each)"
+        lines.append(f"| {_label(config)} | {_label(base)} | {len(a)} | {np.mean(a):.2f} ± {sd(a):.2f} | {len(b)} | "
+                     f"{np.mean(b):.2f} ± {sd(b):.2f} | {diff} | {verdict((lo, hi))} |")
+    return lines
 
 
 #: runs whose checkpoint ships (data/manifest.json entry name -> sweep, config filter). Finished runs of other
@@ -98,6 +142,7 @@ def summarise_sweep(sweep: Path) -> tuple[list[str], Path | None]:
 SHIP = {
     "learn_causal": ("causal", {"ddpg.normalise_inputs": "true"}),
     "seed_ant_reacher": ("ant_reacher", {}),
+    "seed_push": ("push", {}),
 }
 
 

@@ -1,7 +1,8 @@
 # ArmPush7DoF-v0 (push a block to a goal on the table, fingertip in Cartesian space through IK) with DDPG + HER
 # in the recipe of the HER paper's Fetch experiments (OpenAI baselines' defaults): three hidden layers of 256,
 # inputs normalised and clipped, an action penalty of 1.0, 30% random actions plus Gaussian noise 0.2, and
-# 40 updates of 256 after every 100 env steps (0.4 updates per step). 3 seeds, 300k env steps.
+# 40 updates of 256 after every 100 env steps (0.4 updates per step); gamma 0.98 (baselines: 1 - 1/T = 0.99 at
+# this task's T = 100). Facts of that recipe: docs/reference.md section 6. 3 seeds, 300k env steps.
 #   nohup hrl-edu sweep benchmarks/seed_tasks/push.yaml --out data/seed_tasks/push --workers 3 &
 #   hrl-edu report data/seed_tasks/push --threshold 0.5
 name: push

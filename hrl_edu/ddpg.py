@@ -125,6 +125,10 @@ class DDPGConfig:
     q_slack: float = 0.0
     """Widen the bounded critic to [-(1+s)H, sH] (:class:`hrl_edu.nets.Critic`), so the targets 0 and
     -H are reached at finite logits. 0 = HAC's [-H, 0]."""
+    fast_update: bool = True
+    """Run :class:`hrl_edu.fast_update.FastDDPG`: the readable :meth:`DDPG.update`'s operations, in its order,
+    without the per-operation overhead around them (module calls, ``requires_grad_`` toggles, the optimiser's
+    Python). The same losses and parameters (tested); False runs the readable code line by line."""
 
     def __post_init__(self):
         self.hidden = tuple(self.hidden)
@@ -226,6 +230,8 @@ class DDPG:
     def update(self, batch) -> dict[str, float]:
         """One gradient step of the critic, then one of the actor, then the Polyak step."""
         cfg = self.config
+        if cfg.fast_update:  # the same steps with less overhead (hrl_edu.fast_update; tested equal to this code)
+            return self._fast_path().update(self._batch(batch))
         b = batch_tensors(
             batch,
             {
@@ -276,6 +282,21 @@ class DDPG:
             polyak_update(self.actor_target, self.actor, cfg.tau)
 
         return {"critic_loss": critic_loss.item(), "actor_loss": actor_loss.item(), "q_mean": q.mean().item()}
+
+    def _batch(self, batch) -> dict[str, torch.Tensor]:
+        """The batch as checked float32 tensors (what :meth:`update` builds first)."""
+        shapes = {"obs": (self.obs_dim,), "goal": (self.goal_dim,), "action": (self.act_dim,), "reward": (),
+                  "next_obs": (self.obs_dim,), "terminated": ()}
+        return batch_tensors(batch, shapes, self.device)
+
+    def _fast_path(self):
+        """The cached :class:`~hrl_edu.fast_update.FastDDPG`, rebuilt if a network or optimiser was replaced."""
+        from hrl_edu.fast_update import FastDDPG
+
+        fast = self.__dict__.get("_fast")
+        if fast is None or not fast.current():
+            fast = self._fast = FastDDPG(self)
+        return fast
 
     def state_dict(self) -> dict:
         """A snapshot (deep copy) of nets, optimisers and the exploration generator.

@@ -113,6 +113,11 @@ class SACConfig:
     """Lower clamp of the policy's log std (Spinning Up)."""
     log_std_max: float = 2.0
     """Upper clamp of the policy's log std (Spinning Up)."""
+    fast_update: bool = True
+    """Run :class:`hrl_edu.fast_update.FastSAC`: the readable :meth:`SAC.update`'s operations, in its order,
+    without the per-operation overhead around them (module calls, ``requires_grad_`` toggles, the optimiser's
+    Python; actor and temperature share one backward). The same losses and parameters (tested); False runs the
+    readable code line by line."""
 
     def __post_init__(self):
         self.hidden = tuple(self.hidden)
@@ -194,6 +199,8 @@ class SAC:
     def update(self, batch) -> dict[str, float]:
         """One step each on the critics, the actor and alpha, then the Polyak step."""
         cfg = self.config
+        if cfg.fast_update:  # the same steps with less overhead (hrl_edu.fast_update; tested equal to this code)
+            return self._fast_path().update(self._batch(batch))
         b = batch_tensors(
             batch,
             {
@@ -258,6 +265,21 @@ class SAC:
             "q_mean": q1.mean().item(),
         }
 
+    def _batch(self, batch) -> dict[str, torch.Tensor]:
+        """The batch as checked float32 tensors (what :meth:`update` builds first)."""
+        shapes = {"obs": (self.obs_dim,), "goal": (self.goal_dim,), "action": (self.act_dim,), "reward": (),
+                  "next_obs": (self.obs_dim,), "terminated": ()}
+        return batch_tensors(batch, shapes, self.device)
+
+    def _fast_path(self):
+        """The cached :class:`~hrl_edu.fast_update.FastSAC`, rebuilt if a network or optimiser was replaced."""
+        from hrl_edu.fast_update import FastSAC
+
+        fast = self.__dict__.get("_fast")
+        if fast is None or not fast.current():
+            fast = self._fast = FastSAC(self)
+        return fast
+
     def state_dict(self) -> dict:
         """A snapshot (deep copy) of nets, log_alpha, optimisers and the random generator."""
         return copy.deepcopy(
@@ -306,6 +328,9 @@ class DiscreteSACConfig:
     target_entropy_scale: float = 0.6
     """Target entropy = ``target_entropy_scale * log(n_actions)``, a fraction of the uniform
     policy's entropy. Christodoulou's 0.98 keeps the policy near uniform; 0.6 lets it commit."""
+    fast_update: bool = True
+    """Run :class:`hrl_edu.fast_update.FastDiscreteSAC`: the readable :meth:`DiscreteSAC.update`'s operations
+    without their per-operation overhead. The same losses and parameters (tested); False runs the readable code."""
 
     def __post_init__(self):
         self.hidden = tuple(self.hidden)
@@ -397,6 +422,8 @@ class DiscreteSAC:
                 f"batch['action'] must hold ints in [0, {self.n_actions}); got {action.min().item()}..{action.max().item()}"
             )
         discount = b.get("discount", cfg.gamma)  # gamma^k for an option of k steps
+        if cfg.fast_update:  # the same steps with less overhead (hrl_edu.fast_update; tested equal to this code)
+            return self._fast_path().update(b, action, discount)
         alpha = self.log_alpha.exp().detach()
 
         # 1. Soft value of s' as an exact expectation over the N actions.
@@ -443,6 +470,15 @@ class DiscreteSAC:
             "entropy": entropy.mean().item(),
             "q_mean": q1.mean().item(),
         }
+
+    def _fast_path(self):
+        """The cached :class:`~hrl_edu.fast_update.FastDiscreteSAC`, rebuilt if a network or optimiser was replaced."""
+        from hrl_edu.fast_update import FastDiscreteSAC
+
+        fast = self.__dict__.get("_fast")
+        if fast is None or not fast.current():
+            fast = self._fast = FastDiscreteSAC(self)
+        return fast
 
     def state_dict(self) -> dict:
         """A snapshot (deep copy) of nets, log_alpha, optimisers and the random generator."""

@@ -85,6 +85,8 @@ MATCHED = {
 HRL_EDU_FIELDS = [k for k in MATCHED if k != "sb3_inputs"]
 EVAL_SEED = 10_000
 EVAL_EPISODES = 20
+#: hrl-edu's env steps/s over SB3's at these matched settings that the package aims for
+SPEED_TARGET = 2.5
 TORCH_THREADS = 1
 
 
@@ -160,7 +162,20 @@ def _load() -> tuple[float, float, float]:
     return tuple(round(x, 2) for x in os.getloadavg())
 
 
-def run_hrl_edu(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch: bool, matched: dict) -> dict:
+def _peak_rss_mb() -> float:
+    """Peak resident memory of this (fresh, one-run) worker process, MB (Linux reports ru_maxrss in KiB)."""
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def run_hrl_edu_readable(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch: bool, matched: dict) -> dict:
+    """hrl-edu with ``sac.fast_update=false``: the readable update the tutorials show, line by line."""
+    return run_hrl_edu(env_id, seed, steps, eval_every, fetch_patch, matched, fast_update=False)
+
+
+def run_hrl_edu(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch: bool, matched: dict,
+                fast_update: bool = True) -> dict:
     MATCHED.update(matched)  # a spawned process re-imports this module with the defaults
     setup_env(env_id, fetch_patch)
     import torch
@@ -202,7 +217,7 @@ def run_hrl_edu(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch
 
     overrides = {k: _fmt(MATCHED[k]) for k in HRL_EDU_FIELDS}
     overrides.update(eval_every=str(eval_every), eval_episodes=str(EVAL_EPISODES), eval_seed=str(EVAL_SEED),
-                     torch_threads=str(TORCH_THREADS))
+                     torch_threads=str(TORCH_THREADS), fast_update=str(fast_update).lower())
     tmp = Path(tempfile.mkdtemp(prefix="bench_hrl_"))
     load0 = _load()
     t0 = time.perf_counter()
@@ -220,9 +235,10 @@ def run_hrl_edu(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch
         rows.append({"env_steps": n, "success": float(m["eval_success_rate"]), "return": float(m["eval_return"]),
                      "train_s": ts})
     return {
-        "lib": "hrl-edu", "env": env_id, "seed": seed, "steps": int(metrics[-1]["env_steps"]),
+        "lib": "hrl-edu" if fast_update else READABLE, "env": env_id, "seed": seed, "steps": int(metrics[-1]["env_steps"]),
         "train_s": train_s, "eval_s": clock["eval"], "io_s": clock["io"], "wall_s": t1 - t0,
         "setup_s": clock["first"] - t0, "rows": rows, "load_before": load0, "load_after": _load(),
+        "peak_rss_mb": _peak_rss_mb(),
     }
 
 
@@ -335,10 +351,13 @@ def run_sb3(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch: bo
         "lib": "SB3", "env": env_id, "seed": seed, "steps": int(model.num_timesteps),
         "train_s": cb.t_end - cb.t_start - cb.eval_s, "eval_s": cb.eval_s, "io_s": 0.0, "wall_s": t1 - t0,
         "setup_s": cb.t_start - t0, "rows": cb.rows, "load_before": load0, "load_after": _load(),
+        "peak_rss_mb": _peak_rss_mb(),
     }
 
 
-WORKERS = {"hrl-edu": run_hrl_edu, "SB3": run_sb3}
+READABLE = "hrl-edu readable"
+#: hrl-edu (fast_update, its default), hrl-edu with fast_update=false (the tutorials' code), SB3
+WORKERS = {"hrl-edu": run_hrl_edu, READABLE: run_hrl_edu_readable, "SB3": run_sb3}
 
 
 def _in_fresh_process(fn, *args):
@@ -504,7 +523,8 @@ def _learning_rate(run: dict, learning_starts: int) -> float:
 
 
 def summarise(env_id: str, runs: list[dict], learning_starts: int) -> dict:
-    by = {lib: [r for r in runs if r["lib"] == lib] for lib in ("hrl-edu", "SB3")}
+    libs = [lib for lib in WORKERS if any(r["lib"] == lib for r in runs)]
+    by = {lib: [r for r in runs if r["lib"] == lib] for lib in libs}
     out = {"env": env_id, "libs": {}}
     for lib, rs in by.items():
         rate = [r["steps"] / r["train_s"] for r in rs]
@@ -515,12 +535,24 @@ def summarise(env_id: str, runs: list[dict], learning_starts: int) -> dict:
             "train_s": _ms([r["train_s"] for r in rs]), "eval_s": _ms([r["eval_s"] for r in rs]),
             "io_s": _ms([r["io_s"] for r in rs]), "wall_s": _ms([r["wall_s"] for r in rs]),
             "rates": rate, "rates_incl_io": rate_io, "learning_rates": lrate,
+            "peak_rss_mb": _ms([r.get("peak_rss_mb", float("nan")) for r in rs]),
         }
     h, s = out["libs"]["hrl-edu"], out["libs"]["SB3"]
     # ratio per seed (same seed, adjacent runs: shares the machine load of that moment), then mean/sd
     out["ratio_steps_per_s"] = _ms([a / b for a, b in zip(h["rates"], s["rates"], strict=True)])
     out["ratio_steps_per_s_incl_io"] = _ms([a / b for a, b in zip(h["rates_incl_io"], s["rates"], strict=True)])
     out["ratio_learning_phase"] = _ms([a / b for a, b in zip(h["learning_rates"], s["learning_rates"], strict=True)])
+    if READABLE in out["libs"]:  # the fast path against the readable one, per seed (adjacent runs)
+        rd = out["libs"][READABLE]
+        out["ratio_fast_readable"] = _ms([a / b for a, b in zip(h["rates"], rd["rates"], strict=True)])
+        out["ratio_fast_readable_learning_phase"] = _ms(
+            [a / b for a, b in zip(h["learning_rates"], rd["learning_rates"], strict=True)])
+        out["ratio_readable_sb3"] = _ms([a / b for a, b in zip(rd["rates"], s["rates"], strict=True)])
+        same = all(
+            [row["success"] for row in a["rows"]] == [row["success"] for row in b["rows"]]
+            for a, b in zip(by["hrl-edu"], by[READABLE], strict=True)
+        )
+        out["fast_readable_same_success"] = same
     table = []
     steps_h = [[r["env_steps"] for r in run["rows"]] for run in by["hrl-edu"]]
     steps_s = [[r["env_steps"] for r in run["rows"]] for run in by["SB3"]]
@@ -543,7 +575,7 @@ def summarise(env_id: str, runs: list[dict], learning_starts: int) -> dict:
             "mean_over_evals_diff": float(np.mean(auc_h) - np.mean(auc_s)), "mean_over_evals_pooled_sd": pooled_auc,
             "mean_over_evals_pass": float(np.mean(auc_h) - np.mean(auc_s)) >= -pooled_auc,
         }
-    out["target_speed"] = {"ratio": out["ratio_steps_per_s"][0], "pass": out["ratio_steps_per_s"][0] >= 2.0}
+    out["target_speed"] = {"ratio": out["ratio_steps_per_s"][0], "pass": out["ratio_steps_per_s"][0] >= SPEED_TARGET}
     return out
 
 
@@ -553,21 +585,33 @@ def print_summary(summary: dict, header: str) -> str:
     lines.append("Speed: training env steps/s (evaluation excluded for both; hrl-edu's checkpoint/metrics writes at each")
     lines.append("evaluation excluded too and shown separately). mean ± sd over seeds")
     lines.append("")
-    lines.append("| library | env steps/s | steps/s after learning_starts | train s | eval s | ckpt+metrics I/O s | end-to-end wall s |")
-    lines.append("| --- | --- | --- | --- | --- | --- | --- |")
-    for lib in ("hrl-edu", "SB3"):
+    lines.append("| library | env steps/s | steps/s after learning_starts | train s | eval s | ckpt+metrics I/O s | "
+                 "end-to-end wall s | peak RSS MB |")
+    lines.append("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    for lib in L:
         d = L[lib]
+        name = "hrl-edu (fast_update, default)" if lib == "hrl-edu" and READABLE in L else lib
+        name = "hrl-edu readable (fast_update=false)" if lib == READABLE else name
         lines.append(
-            f"| {lib} | {d['steps_per_s'][0]:.0f} ± {d['steps_per_s'][1]:.0f} | "
+            f"| {name} | {d['steps_per_s'][0]:.0f} ± {d['steps_per_s'][1]:.0f} | "
             f"{d['learning_phase_steps_per_s'][0]:.0f} ± {d['learning_phase_steps_per_s'][1]:.0f} | "
             f"{d['train_s'][0]:.1f} ± {d['train_s'][1]:.1f} | {d['eval_s'][0]:.1f} | {d['io_s'][0]:.2f} | "
-            f"{d['wall_s'][0]:.1f} ± {d['wall_s'][1]:.1f} |"
+            f"{d['wall_s'][0]:.1f} ± {d['wall_s'][1]:.1f} | {d['peak_rss_mb'][0]:.0f} |"
         )
     r, ri, rl = summary["ratio_steps_per_s"], summary["ratio_steps_per_s_incl_io"], summary["ratio_learning_phase"]
     lines.append(
         f"| ratio hrl-edu/SB3 | {r[0]:.2f}x ± {r[1]:.2f} | {rl[0]:.2f}x ± {rl[1]:.2f} | | | "
-        f"(with I/O: {ri[0]:.2f}x) | |"
+        f"(with I/O: {ri[0]:.2f}x) | | |"
     )
+    if "ratio_fast_readable" in summary:
+        f, fl, rs = (summary["ratio_fast_readable"], summary["ratio_fast_readable_learning_phase"],
+                     summary["ratio_readable_sb3"])
+        lines.append(f"| ratio hrl-edu fast/readable | {f[0]:.2f}x ± {f[1]:.2f} | {fl[0]:.2f}x ± {fl[1]:.2f} | | | | | |")
+        lines.append(f"| ratio hrl-edu readable/SB3 | {rs[0]:.2f}x ± {rs[1]:.2f} | | | | | | |")
+        lines.append("")
+        lines.append("fast and readable hrl-edu runs: "
+                     + ("the same success at every evaluation, every seed" if summary["fast_readable_same_success"]
+                        else "success DIFFERS at some evaluation (the paths are not equivalent here)"))
     lines.append("")
     lines.append("Greedy success rate at equal env steps (20 fixed episodes, seeds 10000..10019; mean ± sd over seeds)")
     lines.append("")
@@ -590,7 +634,7 @@ def print_summary(summary: dict, header: str) -> str:
             f"{'PASS' if ts['mean_over_evals_pass'] else 'FAIL'}"
         )
     lines.append(
-        f"Target 'at least 2x SB3 env steps/s': {tv['ratio']:.2f}x -> {'PASS' if tv['pass'] else 'FAIL'}"
+        f"Target 'at least {SPEED_TARGET}x SB3 env steps/s': {tv['ratio']:.2f}x -> {'PASS' if tv['pass'] else 'FAIL'}"
     )
     text = "\n".join(lines)
     print(text, flush=True)
@@ -682,7 +726,8 @@ def main(argv=None) -> int:
     p.add_argument("--sb3-inputs", choices=["dict", "obs+goal"], default="dict",
                    help="SB3 network inputs: dict (MultiInputPolicy default: achieved_goal, desired_goal, observation) "
                         "or obs+goal (a features extractor giving [observation, desired_goal], exactly hrl-edu's inputs)")
-    p.add_argument("--libs", default="hrl-edu,SB3", help="comma list of libraries to run (default both; ratios need both)")
+    p.add_argument("--libs", default=",".join(WORKERS),
+                   help=f"comma list of {list(WORKERS)} (default all three; ratios to SB3 need hrl-edu and SB3)")
     p.add_argument("--quick", action="store_true", help="tiny smoke check: 1500 steps, 1 seed, eval every 500")
     p.add_argument("--profile", action="store_true", help="only profile one env step of each library (no comparison)")
     p.add_argument("--profile-steps", type=int, default=2000, help="learning-phase env steps profiled")
@@ -694,7 +739,7 @@ def main(argv=None) -> int:
     MATCHED["sb3_inputs"] = a.sb3_inputs
     libs = [x.strip() for x in a.libs.split(",") if x.strip()]
     if not libs or set(libs) - set(WORKERS):
-        p.error(f"--libs {a.libs}: allowed hrl-edu, SB3")
+        p.error(f"--libs {a.libs}: allowed {', '.join(WORKERS)}")
     if a.quick:
         a.seeds = a.seeds if a.seeds != "3" else "1"
     seeds = _seeds(a.seeds)
@@ -778,16 +823,18 @@ def main(argv=None) -> int:
               f"steps on {EVAL_EPISODES} fixed episodes", flush=True)
         runs = []
         for i, seed in enumerate(seeds):
-            order = ("hrl-edu", "SB3") if i % 2 == 0 else ("SB3", "hrl-edu")
-            for lib in (x for x in order if x in libs):
+            order = [x for x in WORKERS if x in libs]
+            order = order[i % len(order):] + order[:i % len(order)]  # rotate the order by seed
+            for lib in order:
                 r = _in_fresh_process(WORKERS[lib], env_id, seed, steps, every, fetch_patched, dict(MATCHED))
                 runs.append(r)
-                print(f"  {lib:7s} seed {seed}: {r['steps']} steps, {r['steps'] / r['train_s']:.0f} steps/s "
+                print(f"  {lib:16s} seed {seed}: {r['steps']} steps, {r['steps'] / r['train_s']:.0f} steps/s, "
+                      f"peak RSS {r['peak_rss_mb']:.0f} MB "
                       f"(train {r['train_s']:.1f} s, eval {r['eval_s']:.1f} s, I/O {r['io_s']:.2f} s, wall {r['wall_s']:.1f} s), "
                       f"final success {r['rows'][-1]['success']:.2f}, load {r['load_before'][0]}->{r['load_after'][0]}",
                       flush=True)
         all_runs += runs
-        if len(libs) < 2:
+        if "hrl-edu" not in libs or "SB3" not in libs:
             summaries[env_id] = {"env": env_id, "steps": steps, "eval_every": every, "seeds": seeds,
                                  "success": _one_lib_table(runs)}
             texts.append(_print_one_lib(summaries[env_id], libs[0], env_id, runs))
@@ -807,7 +854,7 @@ def main(argv=None) -> int:
 
     tag = "_".join(e.split("/")[-1] for e in envs) + ("_quick" if a.quick else "")
     tag += "" if MATCHED["sb3_inputs"] == "dict" else "_sb3-obs+goal"
-    tag += "" if len(libs) == 2 else "_" + libs[0]
+    tag += "" if len(libs) == len(WORKERS) else "_" + "+".join(x.replace(" ", "-") for x in libs)
     jpath, cpath = out_dir / f"sac_her_vs_sb3_{tag}_{stamp}.json", out_dir / f"sac_her_vs_sb3_{tag}_{stamp}.csv"
     jpath.write_text(json.dumps({**meta, "summaries": summaries, "runs": all_runs, "tables": texts, "notes": notes},
                                 indent=2, default=str))
@@ -818,13 +865,13 @@ def main(argv=None) -> int:
         w.writerow(["# date", meta["date"], "load_avg_start", *meta["load_avg_start"], "load_avg_end", *meta["load_avg_end"]])
         w.writerow(["env", "lib", "seed", "env_steps", "eval_success_rate", "eval_return", "train_s_at_eval",
                     "run_steps", "run_train_s", "run_eval_s", "run_io_s", "run_wall_s", "run_steps_per_s",
-                    "load_before_1min", "load_after_1min"])
+                    "load_before_1min", "load_after_1min", "peak_rss_mb"])
         for r in all_runs:
             for row in r["rows"]:
                 w.writerow([r["env"], r["lib"], r["seed"], row["env_steps"], row["success"], row["return"],
                             round(row["train_s"], 3), r["steps"], round(r["train_s"], 3), round(r["eval_s"], 3),
                             round(r["io_s"], 3), round(r["wall_s"], 3), round(r["steps"] / r["train_s"], 1),
-                            r["load_before"][0], r["load_after"][0]])
+                            r["load_before"][0], r["load_after"][0], round(r["peak_rss_mb"], 1)])
     for pth in (jpath, cpath):
         print(f"wrote {pth.relative_to(ROOT) if pth.is_relative_to(ROOT) else pth}")
     if fetch_ok and FETCH not in envs:

@@ -9,7 +9,7 @@ same tensors in the same order**, and drop only the overhead around them:
 ==============================================  =================================================
 readable update                                 fast update
 ==============================================  =================================================
-``net(x)`` through ``nn.Sequential``            ``F.linear`` / ``relu`` on cached (weight, bias)
+``net(x)`` through ``nn.Sequential``            ``F.linear`` / in-place ``relu_`` on cached layers
 ``norm(obs, goal)`` inside every network call   once per normaliser and batch (same values)
 critic frozen by ``requires_grad_(False/True)``  ``backward(inputs=actor_params)``: same gradients
 actor and temperature: two ``backward``         one ``backward`` of the sum (the losses share
@@ -67,12 +67,13 @@ def linear_layers(seq: nn.Module) -> list[tuple[torch.Tensor, torch.Tensor]] | N
 
 
 def mlp_forward(layers: list[tuple[torch.Tensor, torch.Tensor]], x: torch.Tensor) -> torch.Tensor:
-    """The ``mlp``'s forward without module dispatch: what ``nn.Linear`` and ``nn.ReLU`` call."""
+    """The ``mlp``'s forward without module dispatch: ``nn.Linear``'s ``F.linear``, then ReLU *in place* on its
+    fresh output (no second tensor; the same values, and ReLU's backward reads its output either way)."""
     last = len(layers) - 1
     for i, (w, b) in enumerate(layers):
         x = F.linear(x, w, b)
         if i < last:
-            x = torch.relu(x)
+            x = torch.relu_(x)
     return x
 
 

@@ -7,7 +7,8 @@
    bodies) and gymnasium's Ant-v5 side by side, with the physics steps each env step makes
    (frame_skip) and the cost of one physics step (mj_step). The ratios are printed in the same run.
 2. A 2-level HAC training profile on AntReacher-v0 (HAC's schedule, and the settings of
-   benchmarks/seed_tasks/ant_reacher.yaml):
+   benchmarks/seed_tasks/ant_reacher.yaml), with the fast update (``ddpg.fast_update``, the default) and
+   the readable one side by side:
    seconds in env.step, in acting (the levels' forward passes), in the updates, and the rest (storing,
    relabelling, Python), per 1000 env steps.
 
@@ -74,11 +75,12 @@ SEED_TASK = ({"ddpg.normalise_inputs": "true", "time_scales": "50,10", "l0_goal_
               "l0_updates_per_episode": "200", "subgoal_radius": "2.0"}, {"body": "heavy", "subgoal": "xy"})
 
 
-def hac_profile(episodes: int, overrides=None, env_kwargs=None) -> dict:
+def hac_profile(episodes: int, overrides=None, env_kwargs=None, fast_update: bool = True) -> dict:
     env = train.make_env("hrl_edu/AntReacher-v0", **(env_kwargs or {}))
     spec = train._algo("hac")
     sections = spec.defaults(env, None)
-    train.apply_overrides(sections, train.TrainConfig(algo="hac"), overrides or {"ddpg.normalise_inputs": "true"})
+    overrides = {**(overrides or {"ddpg.normalise_inputs": "true"}), "ddpg.fast_update": str(fast_update).lower()}
+    train.apply_overrides(sections, train.TrainConfig(algo="hac"), overrides)
     torch.set_num_threads(1)
     agent = spec.build(env, sections, 0)
     t_env, t_act, t_upd = _Timer(), _Timer(), _Timer()
@@ -95,7 +97,8 @@ def hac_profile(episodes: int, overrides=None, env_kwargs=None) -> dict:
         agent.run_episode(env, train=True)
     total = time.perf_counter() - start
     k = (agent.env_steps - steps0) / 1000
-    return {"episodes": episodes, "env_steps": agent.env_steps - steps0, "steps_per_s": k * 1000 / total,
+    return {"fast_update": fast_update, "episodes": episodes, "env_steps": agent.env_steps - steps0,
+            "steps_per_s": k * 1000 / total,
             "per_1000_steps_s": {"env.step": t_env.s / k, "acting": t_act.s / k, "updates": t_upd.s / k,
                                  "rest": (total - t_env.s - t_act.s - t_upd.s) / k, "total": total / k}}
 
@@ -103,34 +106,44 @@ def hac_profile(episodes: int, overrides=None, env_kwargs=None) -> dict:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true")
+    p.add_argument("--hac-only", action="store_true", help="only the HAC profiles (skip the env rates)")
     p.add_argument("--out", default=str(Path(__file__).parent / "results"))
     args = p.parse_args(argv)
     steps = 500 if args.quick else 5000
     load0 = os.getloadavg()
-    rates = [
+    rates = [] if args.hac_only else [
         env_rate("hrl_edu/AntReacher-v0", steps),
         env_rate("hrl_edu/AntReacher-v0", steps, body="heavy"),
         env_rate("hrl_edu/AntFourRooms-v0", steps),
         env_rate("Ant-v5", steps),
     ]
-    ref = rates[-1]["steps_per_s"]
-    print(f"{'env':<26}{'steps/s':>9}{'x Ant-v5':>9}{'physics steps':>15}{'mj_step us':>12}")
-    for r in rates:
-        name = r["env"].split("/")[-1] + (f" ({r['kwargs']['body']})" if r["kwargs"] else "")
-        print(f"{name:<26}{r['steps_per_s']:>9.0f}{r['steps_per_s'] / ref:>9.2f}"
-              f"{r['frame_skip']:>15}{r['mj_step_us']:>12.1f}")
+    if rates:
+        ref = rates[-1]["steps_per_s"]
+        print(f"{'env':<26}{'steps/s':>9}{'x Ant-v5':>9}{'physics steps':>15}{'mj_step us':>12}")
+        for r in rates:
+            name = r["env"].split("/")[-1] + (f" ({r['kwargs']['body']})" if r["kwargs"] else "")
+            print(f"{name:<26}{r['steps_per_s']:>9.0f}{r['steps_per_s'] / ref:>9.2f}"
+                  f"{r['frame_skip']:>15}{r['mj_step_us']:>12.1f}")
     profiles = {}
-    for name, (over, kw) in {"HAC's schedule (40 updates of 1024 per level per episode)": (None, None),
-                             "benchmarks/seed_tasks/ant_reacher.yaml (200 level-0 updates)": SEED_TASK}.items():
-        prof = profiles[name] = hac_profile(2 if args.quick else 8, over, kw)
-        print(f"\n2-level HAC on AntReacher-v0, {name}: {prof['steps_per_s']:.0f} env steps/s")
-        for k, v in prof["per_1000_steps_s"].items():
-            print(f"  {k:<10}{v:>7.2f} s per 1000 env steps  ({v / prof['per_1000_steps_s']['total']:.0%})")
+    setups = {"HAC's schedule (40 updates of 1024 per level per episode)": (None, None),
+              "benchmarks/seed_tasks/ant_reacher.yaml (200 level-0 updates)": SEED_TASK}
+    for i, (name, (over, kw)) in enumerate(setups.items()):
+        # the fast update (the default) and the readable one (ddpg.fast_update=false), order alternating by set-up
+        for fast in ((True, False) if i % 2 == 0 else (False, True)):
+            label = f"{name}, {'fast_update' if fast else 'readable update'}"
+            prof = profiles[label] = hac_profile(2 if args.quick else 8, over, kw, fast)
+            print(f"\n2-level HAC on AntReacher-v0, {label}: {prof['steps_per_s']:.0f} env steps/s")
+            for k, v in prof["per_1000_steps_s"].items():
+                print(f"  {k:<10}{v:>7.2f} s per 1000 env steps  ({v / prof['per_1000_steps_s']['total']:.0%})")
+        f, r = (profiles[f"{name}, {x}"]["per_1000_steps_s"] for x in ("fast_update", "readable update"))
+        print(f"  -> fast / readable: updates {r['updates'] / f['updates']:.2f}x faster, "
+              f"whole loop {r['total'] / f['total']:.2f}x faster")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"ant_cost_{time.strftime('%Y%m%d-%H%M%S')}.json"
     path.write_text(json.dumps({
-        "command": "python benchmarks/bench_ant_cost.py" + (" --quick" if args.quick else ""),
+        "command": "python benchmarks/bench_ant_cost.py" + (" --quick" if args.quick else "")
+                   + (" --hac-only" if args.hac_only else ""),
         "commit": train.git_commit(), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
         "load_before": load0, "load_after": os.getloadavg(), "python": sys.version.split()[0],
         "mujoco": mujoco.__version__, "torch": torch.__version__, "env_rates": rates, "hac_profiles": profiles,

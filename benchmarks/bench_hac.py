@@ -9,8 +9,10 @@ the same settings (``--jobs`` at a time, at most 2) into ``--runs-dir``. Prints:
 * per run: final success, the env steps (and wall seconds) at which it first reached
   ``--threshold`` (0.9), and its wall time (``wall_s`` of the last metrics.csv row: it includes the
   evaluations, and was measured under whatever load the machine had);
-* HAC's training-loop speed: a fresh 2-level run of ``--speed-steps`` env steps with the papers'
-  schedule (40 updates per level per episode, batch 1024), no evaluation, with the load average.
+* HAC's training-loop speed: fresh 2-level runs of ``--speed-steps`` env steps with the papers'
+  schedule (40 updates per level per episode, batch 1024), no evaluation, with the load average: the
+  fast update (``ddpg.fast_update``, the default) and the readable one side by side (alternating, each
+  in a fresh process), their ratio, the updates' share of the time and each run's peak RSS.
 
 An evaluation happens at the first episode end at or past each multiple of eval_every, so runs of a
 group evaluate at slightly different env steps (HAC episodes end early on success); the tables and
@@ -118,8 +120,11 @@ def scheduled_rows(run_dir: Path) -> tuple[list[dict], int]:
     return rows, every
 
 
-def speed(steps: int, seed: int = 0) -> dict:
-    """Env steps/s of HAC's training loop alone (no evaluation), the papers' schedule."""
+def speed(steps: int, seed: int = 0, fast_update: bool = True) -> dict:
+    """Env steps/s of HAC's training loop alone (no evaluation), the papers' schedule; one fresh process per call
+    (so the peak RSS is this run's). ``fast_update=False`` runs the learners' readable update."""
+    import resource
+
     import torch
 
     from hrl_edu import train
@@ -128,25 +133,39 @@ def speed(steps: int, seed: int = 0) -> dict:
     env = train.make_env(ENV)
     cfg = train.TrainConfig(algo="hac", env_id=ENV, seed=seed, **spec.train_defaults)
     sections = spec.defaults(env, None)
-    train.apply_overrides(sections, cfg, PAPER_SCHEDULE)
+    train.apply_overrides(sections, cfg, {**PAPER_SCHEDULE, "ddpg.fast_update": str(fast_update).lower()})
     torch.set_num_threads(cfg.torch_threads)
     torch.manual_seed(seed)
     agent = spec.build(env, sections, seed)
+    upd = {"s": 0.0}
+    orig_update = agent.update
+
+    def timed_update():
+        t = time.perf_counter()
+        try:
+            return orig_update()
+        finally:
+            upd["s"] += time.perf_counter() - t
+
+    agent.update = timed_update
     load0 = os.getloadavg()
     n, marks, first = 0, [], seed
     t0 = time.perf_counter()
     while n < steps:
         n += agent.run_episode(env, train=True, seed=first)["steps"]
         first = None
-        marks.append((n, time.perf_counter() - t0))
+        marks.append((n, time.perf_counter() - t0, upd["s"]))
     total = marks[-1][1]
     half = next(m for m in marks if m[0] >= n / 2)
     env.close()
     return {
+        "fast_update": fast_update,
         "env_steps": n,
         "seconds": round(total, 2),
         "steps_per_s": round(n / total, 1),
         "steps_per_s_second_half": round((n - half[0]) / (total - half[1]), 1),
+        "update_share_second_half": round((marks[-1][2] - half[2]) / (total - half[1]), 3),
+        "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
         "updates_per_episode": int(sections["hac"].updates_per_episode),
         "batch_size": int(sections["hac"].batch_size),
         "use_target_networks": bool(getattr(sections.get("ddpg"), "use_target_networks", False)),
@@ -166,7 +185,8 @@ def main(argv=None) -> int:
     p.add_argument("--seeds", type=int, nargs="*", default=None, help="--train: seeds (default: make_data's)")
     p.add_argument("--every", type=int, default=10_000, help="budget rows every this many env steps")
     p.add_argument("--threshold", type=float, default=0.9)
-    p.add_argument("--speed-steps", type=int, default=20_000, help="fresh HAC speed run (0: skip)")
+    p.add_argument("--speed-steps", type=int, default=20_000, help="fresh HAC speed runs (0: skip)")
+    p.add_argument("--speed-pairs", type=int, default=1, help="speed runs per update path (fast and readable alternate)")
     p.add_argument("--out", type=Path, default=RESULTS)
     args = p.parse_args(argv)
     if not 1 <= args.jobs <= 2:
@@ -253,13 +273,33 @@ def main(argv=None) -> int:
               f"wall time {min(r['wall_s'] for r in rs):.0f}-{max(r['wall_s'] for r in rs):.0f} s per run")
 
     if args.speed_steps:
-        print(f"\nHAC training-loop speed: fresh 2-level run, {args.speed_steps} env steps, 40 updates per level "
-              "per episode at batch 1024, no evaluation ...", flush=True)
-        meta["speed"] = speed(args.speed_steps)
-        s = meta["speed"]
-        print(f"  {s['steps_per_s']} env steps/s overall ({s['env_steps']} steps in {s['seconds']} s), "
-              f"{s['steps_per_s_second_half']} env steps/s over the second half; load average "
-              f"{s['loadavg_before']} -> {s['loadavg_after']} on {s['cpus']} CPUs")
+        print(f"\nHAC training-loop speed: fresh 2-level runs, {args.speed_steps} env steps, 40 updates per level "
+              "per episode at batch 1024, no evaluation; fast_update (the default) and the readable update, "
+              f"alternating, {args.speed_pairs} pair(s), each in a fresh process ...", flush=True)
+        ctx = multiprocessing.get_context("spawn")
+        runs_speed = []
+        for i in range(args.speed_pairs):
+            for fast in ((True, False) if i % 2 == 0 else (False, True)):
+                with ProcessPoolExecutor(max_workers=1, mp_context=ctx) as pool:
+                    runs_speed.append(pool.submit(speed, args.speed_steps, 0, fast).result())
+                s = runs_speed[-1]
+                print(f"  {'fast    ' if fast else 'readable'}: {s['steps_per_s']} env steps/s overall "
+                      f"({s['env_steps']} steps in {s['seconds']} s), {s['steps_per_s_second_half']} over the second "
+                      f"half (updates {s['update_share_second_half']:.0%} of it), peak RSS {s['peak_rss_mb']:.0f} MB; "
+                      f"load {s['loadavg_before'][0]:.2f} -> {s['loadavg_after'][0]:.2f}", flush=True)
+        by = {f: [r for r in runs_speed if r["fast_update"] is f] for f in (True, False)}
+        ratio = [a["steps_per_s_second_half"] / b["steps_per_s_second_half"] for a, b in zip(by[True], by[False],
+                                                                                             strict=True)]
+        meta["speed"] = {"runs": runs_speed, "ratio_fast_readable_second_half": ratio}
+        print("\n| update path | env steps/s overall | env steps/s second half | updates' share | peak RSS MB |")
+        print("| --- | ---: | ---: | ---: | ---: |")
+        for f, lab in ((True, "fast_update (default)"), (False, "readable (ddpg.fast_update=false)")):
+            rs = by[f]
+            print(f"| {lab} | {np.mean([r['steps_per_s'] for r in rs]):.0f} | "
+                  f"{np.mean([r['steps_per_s_second_half'] for r in rs]):.0f} | "
+                  f"{np.mean([r['update_share_second_half'] for r in rs]):.0%} | "
+                  f"{np.mean([r['peak_rss_mb'] for r in rs]):.0f} |")
+        print(f"| ratio fast / readable (second half, per pair) | | {' '.join(f'{x:.2f}x' for x in ratio)} | | |")
     meta["loadavg_end"] = [round(x, 2) for x in os.getloadavg()]
 
     # ---- write

@@ -137,24 +137,28 @@ def speed(steps: int, seed: int = 0, fast_update: bool = True) -> dict:
     torch.set_num_threads(cfg.torch_threads)
     torch.manual_seed(seed)
     agent = spec.build(env, sections, seed)
-    upd = {"s": 0.0}
-    orig_update = agent.update
+    clocks = {"env.step": 0.0, "acting": 0.0, "updates": 0.0}
 
-    def timed_update():
-        t = time.perf_counter()
-        try:
-            return orig_update()
-        finally:
-            upd["s"] += time.perf_counter() - t
+    def timed(name, fn):
+        def inner(*a, **k):
+            t = time.perf_counter()
+            try:
+                return fn(*a, **k)
+            finally:
+                clocks[name] += time.perf_counter() - t
+        return inner
 
-    agent.update = timed_update
+    agent.update = timed("updates", agent.update)
+    env.step = timed("env.step", env.step)
+    for lvl in agent.levels:
+        lvl.learner.act = timed("acting", lvl.learner.act)
     load0 = os.getloadavg()
     n, marks, first = 0, [], seed
     t0 = time.perf_counter()
     while n < steps:
         n += agent.run_episode(env, train=True, seed=first)["steps"]
         first = None
-        marks.append((n, time.perf_counter() - t0, upd["s"]))
+        marks.append((n, time.perf_counter() - t0, dict(clocks)))
     total = marks[-1][1]
     half = next(m for m in marks if m[0] >= n / 2)
     env.close()
@@ -164,7 +168,14 @@ def speed(steps: int, seed: int = 0, fast_update: bool = True) -> dict:
         "seconds": round(total, 2),
         "steps_per_s": round(n / total, 1),
         "steps_per_s_second_half": round((n - half[0]) / (total - half[1]), 1),
-        "update_share_second_half": round((marks[-1][2] - half[2]) / (total - half[1]), 3),
+        "update_share_second_half": round((marks[-1][2]["updates"] - half[2]["updates"]) / (total - half[1]), 3),
+        # where the time of the second half goes, microseconds per env step
+        "us_per_step_second_half": {
+            **{k: round((marks[-1][2][k] - half[2][k]) / (n - half[0]) * 1e6, 1) for k in clocks},
+            "rest": round(((total - half[1]) - sum(marks[-1][2][k] - half[2][k] for k in clocks)) / (n - half[0]) * 1e6,
+                          1),
+            "total": round((total - half[1]) / (n - half[0]) * 1e6, 1),
+        },
         "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
         "updates_per_episode": int(sections["hac"].updates_per_episode),
         "batch_size": int(sections["hac"].batch_size),
@@ -300,6 +311,13 @@ def main(argv=None) -> int:
                   f"{np.mean([r['update_share_second_half'] for r in rs]):.0%} | "
                   f"{np.mean([r['peak_rss_mb'] for r in rs]):.0f} |")
         print(f"| ratio fast / readable (second half, per pair) | | {' '.join(f'{x:.2f}x' for x in ratio)} | | |")
+        print("\nWhere a step's time goes (second half, microseconds per env step):\n")
+        parts = list(runs_speed[0]["us_per_step_second_half"])
+        print("| update path | " + " | ".join(parts) + " |")
+        print("| --- |" + " ---: |" * len(parts))
+        for f, lab in ((True, "fast_update"), (False, "readable")):
+            print(f"| {lab} | " + " | ".join(f"{np.mean([r['us_per_step_second_half'][k] for r in by[f]]):.0f}"
+                                             for k in parts) + " |")
     meta["loadavg_end"] = [round(x, 2) for x in os.getloadavg()]
 
     # ---- write

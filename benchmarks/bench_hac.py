@@ -221,7 +221,7 @@ def main(argv=None) -> int:
         meta["source"] = str(args.runs_dir)
     else:
         groups, budget = data_runs(args.data)
-        meta["source"] = str(args.data)
+        meta["source"] = str(args.data.resolve().relative_to(ROOT)) if args.data.resolve().is_relative_to(ROOT) else args.data.name
     meta["env_steps_per_run"] = budget
 
     # ---- per run

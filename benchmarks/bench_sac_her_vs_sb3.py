@@ -450,7 +450,7 @@ def profile_hrl_edu(env_id: str, steps: int, fetch_patch: bool, matched: dict, t
     parts = {k: v / n_plain * 1e6 for k, v in T.t.items()}
     parts["loop overhead (rest of run_episode)"] = total_plain / n_plain * 1e6 - sum(parts.values())
     return {"lib": "hrl-edu", "steps": n_plain, "us_per_step": total_plain / n_plain * 1e6, "parts_us": parts,
-            "calls": dict(T.n), "cprofile": s.getvalue(), "cprofile_steps": n, "cprofile_s": total}
+            "calls": dict(T.n), "cprofile": s.getvalue().replace(str(ROOT) + "/", ""), "cprofile_steps": n, "cprofile_s": total}
 
 
 def profile_sb3(env_id: str, steps: int, fetch_patch: bool, matched: dict, top: int) -> dict:

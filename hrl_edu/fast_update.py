@@ -46,6 +46,7 @@ import operator
 import torch
 from torch import nn
 from torch.nn import functional as F
+from torch.optim import optimizer as _optim
 
 from hrl_edu.ddpg import td_target
 
@@ -121,14 +122,15 @@ class FusedAdamStep:
             and g is not None
             and g["fused"]
             and not (g["amsgrad"] or g["capturable"] or g["differentiable"] or g.get("decoupled_weight_decay"))
-            and not opt._optimizer_step_pre_hooks
-            and not opt._optimizer_step_post_hooks
         )
         self.params = list(g["params"]) if g is not None else []
 
     def __call__(self) -> None:
         opt = self.opt
-        if not self.ok:
+        # step hooks (the optimiser's own or global ones) and added groups need Optimizer.step's machinery
+        if (not self.ok or len(opt.param_groups) != 1 or opt._optimizer_step_pre_hooks
+                or opt._optimizer_step_post_hooks or _optim._global_optimizer_pre_hooks
+                or _optim._global_optimizer_post_hooks):
             opt.step()
             return
         states = [opt.state.get(p) for p in self.params]

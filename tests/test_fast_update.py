@@ -147,3 +147,17 @@ def test_the_readable_update_stays_the_one_tutorials_show():
                  "alpha_loss = -(self.log_alpha", "polyak_update(self.critics_target, self.critics, cfg.tau)"):
         assert step in src
     assert "fast_update" in inspect.getsource(DDPG.update) and fast_update.FastDDPG.__doc__
+
+
+def test_optimiser_step_hooks_still_run():
+    """A hook on an optimiser's step (e.g. a learning-rate logger) must see every step on the fast path too."""
+    data = batches(3)
+    ref, fast = make("sac", {}, False), make("sac", {}, True)
+    calls = {"ref": 0, "fast": 0}
+    for name, lrn in (("ref", ref), ("fast", fast)):
+        lrn.critic_opt.register_step_post_hook(lambda *a, name=name: calls.__setitem__(name, calls[name] + 1))
+        for b in data:
+            lrn.update(copy.deepcopy(b))
+    assert calls == {"ref": 3, "fast": 3}
+    for (p, a), (_, b) in zip(tensors(ref.state_dict()), tensors(fast.state_dict()), strict=True):
+        assert torch.equal(a, b), p

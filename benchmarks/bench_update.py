@@ -14,7 +14,9 @@ are warmed up on the same episodes; then rounds alternate between them (readable
 
 Prints milliseconds per round (median over rounds, and the minimum) and the ratio readable / fast
 per set-up, and writes ``benchmarks/results/bench_update_<stamp>.json`` with the command and commit.
-``--profile`` adds a ``torch.profiler`` table of the fast path's top operators per set-up.
+``--profile`` adds a ``torch.profiler`` table of the fast path's top operators per set-up; ``--ablate`` instead
+times the fast path against itself with one piece put back the readable way (fused Adam called directly,
+foreach Polyak, in-place ReLU), rounds interleaved, to show what each piece gives.
 
     python benchmarks/bench_update.py              # all set-ups, about 3 minutes
     python benchmarks/bench_update.py --quick      # smoke check
@@ -37,7 +39,7 @@ import torch
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from hrl_edu import train  # noqa: E402
+from hrl_edu import fast_update, train  # noqa: E402
 from hrl_edu.sac import DiscreteSAC, DiscreteSACConfig  # noqa: E402
 
 RESULTS = ROOT / "benchmarks" / "results"
@@ -137,19 +139,84 @@ def measure(make, rounds: int, profile: bool) -> dict:
     return out
 
 
+def _per_tensor_polyak(self, tau):
+    with torch.no_grad():
+        for pt, p in zip(self.t_params, self.s_params, strict=True):
+            pt.lerp_(p, tau)
+        for bt, b in zip(self.t_bufs, self.s_bufs, strict=True):
+            bt.copy_(b)
+
+
+def _relu_out_of_place(layers, x):
+    last = len(layers) - 1
+    for i, (w, b) in enumerate(layers):
+        x = torch.nn.functional.linear(x, w, b)
+        if i < last:
+            x = torch.relu(x)
+    return x
+
+
+#: --ablate: one piece of the fast path put back to the readable way, (object, attribute, replacement)
+ABLATIONS = {
+    "Adam.step() instead of the direct fused call": (fast_update.FusedAdamStep, "__call__", lambda self: self.opt.step()),
+    "one lerp_ per tensor instead of foreach": (fast_update.Polyak, "__call__", _per_tensor_polyak),
+    "out-of-place ReLU": (fast_update, "mlp_forward", _relu_out_of_place),
+}
+
+
+def ablate(make, rounds: int) -> dict:
+    """Fast path against the fast path with one piece reverted, rounds interleaved; ratio > 1: the piece pays."""
+    agent = make()
+    a, b = copy.deepcopy(agent), copy.deepcopy(agent)
+    set_fast(a, True)
+    set_fast(b, True)
+    a.update()
+    b.update()
+    out = {}
+    for name, (obj, attr, repl) in ABLATIONS.items():
+        orig = getattr(obj, attr)
+        times = {"fast": [], "reverted": []}
+        for _ in range(rounds):
+            t = time.perf_counter()
+            a.update()
+            times["fast"].append(time.perf_counter() - t)
+            setattr(obj, attr, repl)
+            try:
+                t = time.perf_counter()
+                b.update()
+                times["reverted"].append(time.perf_counter() - t)
+            finally:
+                setattr(obj, attr, orig)
+        f, r = statistics.median(times["fast"]), statistics.median(times["reverted"])
+        out[name] = {"fast_ms": 1e3 * f, "reverted_ms": 1e3 * r, "ratio": r / f}
+    return out
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="fewer rounds (smoke check)")
     p.add_argument("--only", nargs="*", default=None, help="substrings of the set-up names to run")
     p.add_argument("--profile", action="store_true", help="add torch.profiler tables (fast and readable)")
+    p.add_argument("--ablate", action="store_true",
+                   help="instead: the fast path against itself with one piece put back (what each piece gives)")
     p.add_argument("--out", type=Path, default=RESULTS)
     args = p.parse_args(argv)
     torch.set_num_threads(1)
     load0 = os.getloadavg()
     results = {}
-    print(f"{'set-up':<52}{'readable ms':>12}{'fast ms':>9}{'ratio':>7}   (min readable / fast ms)")
+    if args.ablate:
+        for name, (make, rounds) in setups(args.quick).items():
+            if args.only and not any(s in name for s in args.only):
+                continue
+            r = results[name] = ablate(make, rounds)
+            print(name)
+            for piece, v in r.items():
+                print(f"  {piece:<48}{v['reverted_ms']:>9.2f} ms reverted, {v['fast_ms']:>9.2f} ms fast: "
+                      f"{v['ratio']:.3f}x", flush=True)
+    if not args.ablate:
+        print(f"{'set-up':<52}{'readable ms':>12}{'fast ms':>9}{'ratio':>7}   (min readable / fast ms)")
     for name, (make, rounds) in setups(args.quick).items():
-        if args.only and not any(s in name for s in args.only):
+        if args.ablate or (args.only and not any(s in name for s in args.only)):
             continue
         r = results[name] = measure(make, rounds, args.profile)
         print(f"{name:<52}{r['readable_ms']:>12.2f}{r['fast_ms']:>9.2f}{r['ratio']:>6.2f}x"

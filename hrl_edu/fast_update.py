@@ -6,18 +6,18 @@ optimiser's own Python) than in arithmetic. The readable updates in :mod:`hrl_ed
 :mod:`hrl_edu.sac` are what the tutorials show; the classes here run **the same operations on the
 same tensors in the same order**, and drop only the overhead around them:
 
-==============================================  =================================================
-readable update                                 fast update
-==============================================  =================================================
-``net(x)`` through ``nn.Sequential``            ``F.linear`` / in-place ``relu_`` on cached layers
-``norm(obs, goal)`` inside every network call   once per normaliser and batch (same values)
-critic frozen by ``requires_grad_(False/True)``  ``backward(inputs=actor_params)``: same gradients
-actor and temperature: two ``backward``         one ``backward`` of the sum (the losses share
-                                                no parameter: alpha and log-prob are detached)
-``Adam.step()`` (fused kernel + Python)         the same ``torch._fused_adam_`` kernel on cached lists
-Polyak: one ``lerp_`` per tensor                ``torch._foreach_lerp_`` (same arithmetic)
-one ``.item()`` per logged number               one ``.tolist()``
-==============================================  =================================================
+================================================  =================================================
+readable update                                   fast update
+================================================  =================================================
+``net(x)`` through ``nn.Sequential``              ``F.linear`` / in-place ``relu_`` on cached layers
+``norm(obs, goal)`` inside every network call     once per normaliser and batch (same values)
+critic frozen by ``requires_grad_(False/True)``   ``backward(inputs=actor_params)``: same gradients
+actor and temperature: two ``backward``           one ``backward`` of the sum (the losses share
+                                                  no parameter: alpha and log-prob are detached)
+``Adam.step()`` (fused kernel + Python)           the same ``torch._fused_adam_`` kernel on cached lists
+Polyak: one ``lerp_`` per tensor                  ``torch._foreach_lerp_`` (same arithmetic)
+one ``.item()`` per logged number                 one ``.tolist()``
+================================================  =================================================
 
 Nothing is reassociated, so on CPU the fast path gives the readable path's losses and parameters
 bit for bit (``tests/test_fast_update.py`` checks it, at float tolerance, for every option). A

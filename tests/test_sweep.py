@@ -2,9 +2,9 @@
 
 import csv
 import json
-import shutil
 import math
 import os
+import shutil
 import signal
 import socket
 import subprocess

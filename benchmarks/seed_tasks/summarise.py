@@ -136,13 +136,15 @@ def comparisons(sweep: Path, manifest: dict) -> list[str]:
     return lines
 
 
-#: runs whose checkpoint ships (data/manifest.json entry name -> sweep, config filter). Finished runs of other
+#: runs whose checkpoint ships (data/manifest.json entry name -> sweep, config filter, seeds or None for all). Finished runs of other
 #: configs keep only config.json and metrics.csv (data/ stays small); unfinished runs keep their checkpoint, so
 #: that `hrl-edu sweep` can continue them in a clone (a warm restart: replay buffers are never shipped).
 SHIP = {
-    "learn_causal": ("causal", {"ddpg.normalise_inputs": "true"}),
-    "seed_ant_reacher": ("ant_reacher", {}),
-    "seed_push": ("push", {}),
+    "learn_causal": ("causal", {"ddpg.normalise_inputs": "true"}, None),
+    "seed_ant_reacher": ("ant_reacher", {}, None),
+    # one seed only: a push checkpoint (3 x 256 networks, their targets and Adam's moments) is 4.5 MB, and data/
+    # stays under 50 MB; seed 1 is the first seed (by number) that met the target
+    "seed_push": ("push", {}, [1]),
 }
 
 
@@ -153,12 +155,13 @@ def ship() -> None:
     from hrl_edu.train import read_metrics
 
     keep, kept_dirs = {}, set()
-    for name, (sweep, config) in SHIP.items():
+    for name, (sweep, config, seeds) in SHIP.items():
         path = DATA / sweep / "manifest.json"
         if not path.exists():
             continue
         runs = [r for r in json.loads(path.read_text())["runs"]
                 if all(str(r["config"].get(k, "")).lower() == v for k, v in config.items())
+                and (seeds is None or r["seed"] in seeds)
                 and (DATA / sweep / r["name"] / "checkpoint.pt").exists() and (DATA / sweep / r["name"] / "metrics.csv").exists()]
         if runs:
             keep[name] = (sweep, runs)

@@ -95,7 +95,7 @@ def main(argv=None) -> int:
 
     import torch
 
-    from hrl_edu import hsac, plots, train  # noqa: F401  (hsac registers hsac / hsac-dcl)
+    from hrl_edu import plots, train
 
     torch.set_num_threads(1)
     table = variants()

@@ -15,8 +15,8 @@ Four variants on the same tasks, budgets and seeds, plus a control and the repor
 
 Per run: greedy success of ``eval_episodes`` fixed goals every ``eval_every`` env steps; the area under that
 curve (``auc``, the mean over the evaluations) and the final success. Per (task, variant): mean, std over
-seeds; the differences RCHAC - CHAC and HAC+reg - HAC with a seeded bootstrap interval
-(:func:`hrl_edu.report.bootstrap_diff_ci`).
+seeds; the differences RCHAC - CHAC and HAC+reg - HAC with Welch's t interval and its verdict
+(:func:`hrl_edu.report.welch_diff_ci`, :func:`hrl_edu.report.verdict`: "inconclusive" when it spans 0).
 
 Writes into ``--out`` (default ``data/rchac``): ``runs/<task>_<variant>_s<seed>/`` (config.json with command and
 commit, metrics.csv; checkpoint.pt only for seed 0 of the Point main variants; never resume.pt),
@@ -189,9 +189,10 @@ def summarise(root: Path, all_jobs: list[dict]) -> tuple[list[dict], list[dict],
             xa = [r["auc"] for r in results if (r["task"], r["variant"]) == (task, a)]
             xb = [r["auc"] for r in results if (r["task"], r["variant"]) == (task, b)]
             if len(xa) >= 2 and len(xb) >= 2:
-                lo, hi = report.bootstrap_diff_ci(xa, xb)
+                lo, hi = report.welch_diff_ci(xa, xb)
                 diffs.append({"task": task, "a": a, "b": b, "auc_diff": float(np.mean(xa) - np.mean(xb)),
-                              "ci_low": lo, "ci_high": hi, "n_a": len(xa), "n_b": len(xb)})
+                              "ci_low": lo, "ci_high": hi, "n_a": len(xa), "n_b": len(xb),
+                              "verdict": report.verdict((lo, hi))})
     return results, summary, diffs
 
 
@@ -239,8 +240,9 @@ def plot(root: Path, results: list[dict]) -> list[Path]:
 def write_readme(root: Path, summary: list[dict], diffs: list[dict], meta: dict) -> None:
     """data/rchac/README.md: what ran and the tables, generated from the results (no number typed by hand)."""
     lines = ["# RCHAC experiment: results", "",
-             f"Made by `{meta['command']}` at commit `{meta['commit']}` on {meta['date']} "
-             f"({meta['runs_finished']} of {meta['runs_planned']} planned runs finished). "
+             f"Trained by `{meta['command']}` at commit `{meta['commit']}` on {meta['date']}; "
+             f"these tables made by `{meta['report_command']}` at commit `{meta['report_commit']}` on "
+             f"{meta['report_date']} ({meta['runs_finished']} of {meta['runs_planned']} planned runs finished). "
              "Regenerate with `python benchmarks/rchac_experiment.py`; read it in `tutorials/07_rchac_research_question.ipynb`.",
              "", "Tasks (env, env steps, eval every, shared overrides):", ""]
     lines += [f"- {k}: `{v[0]}`, {v[1]} steps, eval every {v[2]}, `{v[3]}`" for k, v in meta["tasks"].items()]
@@ -250,10 +252,13 @@ def write_readme(root: Path, summary: list[dict], diffs: list[dict], meta: dict)
     lines += [f"| {r['part']} | {r['task']} | {r['variant']} | {r['n']} | {r['auc_per_seed']} | "
               f"{r['auc_mean']:.2f} ± {r['auc_std']:.2f} | {r['final_success_mean']:.2f} ± {r['final_success_std']:.2f} | "
               f"{r['wall_s_mean']:.0f} |" for r in summary]
-    lines += ["", "Differences of mean AUC with a 95% seed-bootstrap interval (optimistic with 3 seeds):", "",
-              "| task | a - b | difference | interval |", "|---|---|---|---|"]
-    lines += [f"| {d['task']} | {d['a']} - {d['b']} | {d['auc_diff']:+.2f} | [{d['ci_low']:+.2f}, {d['ci_high']:+.2f}] |"
-              for d in diffs]
+    lines += ["", "Differences of mean AUC with Welch's t 95% interval (`hrl_edu.report.welch_diff_ci`; its coverage "
+              "is tested in `tests/test_stats_coverage.py`). A verdict needs the interval to exclude 0 *and* at least 5 "
+              "seeds per group; with fewer the row reads `inconclusive (n < 5)` whatever the interval.", "",
+              "| task | a - b | n | difference | interval | verdict |", "|---|---|---|---|---|---|"]
+    lines += [f"| {d['task']} | {d['a']} - {d['b']} | {d['n_a']} vs {d['n_b']} | {d['auc_diff']:+.2f} | "
+              f"[{d['ci_low']:+.2f}, {d['ci_high']:+.2f}] | "
+              f"{d['verdict'] if min(d['n_a'], d['n_b']) >= 5 else 'inconclusive (n < 5)'} |" for d in diffs]
     lines += ["", "Run directories in `runs/` keep config.json (every config field, the command, the commit) and "
               "metrics.csv; checkpoint.pt only for seed 0 of the Point variants that tutorial 07 re-evaluates.", ""]
     (root / "README.md").write_text("\n".join(lines))
@@ -305,11 +310,18 @@ def main(argv=None) -> int:
     write_csv(root / "summary.csv", summary)
     write_csv(root / "differences.csv", diffs)
     plot(root, results)
-    meta = {"command": " ".join(shlex.quote(a) for a in ["python", *sys.argv]), "commit": train.git_commit(),
-            "date": datetime.date.today().isoformat(), "seeds": args.seeds, "ablation_seeds": args.ablation_seeds,
+    given = sys.argv[1:] if argv is None else list(argv)
+    command = " ".join(shlex.quote(a) for a in ["python", "benchmarks/rchac_experiment.py", *given])
+    now = {"commit": train.git_commit(), "date": datetime.date.today().isoformat()}
+    meta = {"command": command, **now, "seeds": args.seeds, "ablation_seeds": args.ablation_seeds,
             "parts": args.only, "smoke": args.smoke, "tasks": {k: list(v) for k, v in TASKS.items()},
             "wall_s_this_call": round(time.perf_counter() - start, 1), "runs_finished": len(results),
             "runs_planned": len(all_jobs)}
+    old_meta = root / "meta.json"
+    if args.report_only and old_meta.exists():  # nothing trained now: the training's command and commit stay
+        prev = json.loads(old_meta.read_text())
+        meta.update({k: prev[k] for k in ("command", "commit", "date", "seeds", "ablation_seeds", "parts") if k in prev})
+    meta.update({"report_command": command, "report_commit": now["commit"], "report_date": now["date"]})
     (root / "meta.json").write_text(json.dumps(meta, indent=2))
     write_readme(root, summary, diffs, meta)
     for row in diffs:

@@ -8,11 +8,11 @@ and :math:`s'` the state after the level below's attempt. Its prediction error i
 
     e = \frac{1}{n}\sum_k \big(f_i(s, a)_k - s'_k\big)^2,
 
-normalised with a running min and max into :math:`[-1, 0]` and mixed with the extrinsic reward:
+normalised with a low and a high reference error into :math:`[-1, 0]` and mixed with the extrinsic reward:
 
 .. math::
 
-    r_c = \frac{e - e_{\min}}{e_{\max} - e_{\min}} - 1, \qquad r = \eta\, r_e + (1 - \eta)\, r_c .
+    r_c = \frac{e - e_{lo}}{e_{hi} - e_{lo}} - 1, \qquad r = \eta\, r_e + (1 - \eta)\, r_c .
 
 Surprising transitions (high :math:`e`) get :math:`r_c` near 0 (the best value under a :math:`-1/0` reward), so the
 agent is drawn towards what it cannot predict yet.
@@ -22,9 +22,19 @@ What CHAC's code does (docs/reference.md section 3), and the switches here:
 * the bonus is computed **at learning time** on every sampled batch, for **every** transition kind, penalties
   included (``apply_to="all"``; ``"no_penalty"`` leaves subgoal-testing penalties untouched);
 * ``min``/``max`` are updated only while the list of seen errors is shorter than the level's buffer, then frozen
-  (``freeze_after`` = that count; ``None`` keeps updating forever, the paper's plainer reading);
-* errors outside the frozen range are clipped, so :math:`r_c` always lies in :math:`[-1, 0]`;
+  (``normalisation="minmax"`` with ``freeze_minmax=True``; ``freeze_minmax=False`` keeps updating forever, the
+  paper's plainer reading);
+* errors outside the range are clipped, so :math:`r_c` always lies in :math:`[-1, 0]`;
 * the forward model takes one Adam step (MSE) on the same batch.
+
+**Why the default is neither** (``normalisation="window"``). CHAC's range is fixed by the *untrained* forward
+model: its first errors are the largest it will ever make, so once it has learned, every error sits near
+:math:`e_{\min}` and :math:`r_c \approx -1` for every transition. Measured on PointFourRooms (seed 0, the
+range of CHAC's code): the mean :math:`r_c` is -0.997 at level 0 from about 10k steps on, a constant, and CHAC
+then equals the constant control :math:`r_c = -1` up to noise. An all-time min/max keeps the same extremes.
+``"window"`` takes :math:`e_{lo}, e_{hi}` as the ``window_trim`` and ``1 - window_trim`` quantiles of the last
+``window`` errors (this batch included): the range follows the model as it learns, so :math:`r_c` keeps ranking
+transitions by how surprising they are *now*.
 
 Pseudocode, per level update (plugged into :meth:`hrl_edu.hac.HAC.update` as a reward hook)::
 
@@ -42,10 +52,13 @@ import numpy as np
 import torch
 from torch import nn
 
+from hrl_edu import hac
+from hrl_edu import train as _train
 from hrl_edu.nets import mlp
 
 APPLY_TO = ("all", "no_penalty")
 SIGNALS = ("surprise", "constant")
+NORMALISATIONS = ("window", "minmax")
 
 
 def prediction_error(pred, target) -> np.ndarray:
@@ -99,6 +112,36 @@ class RunningMinMax:
         self.lo, self.hi, self.count = s["lo"], s["hi"], s["count"]
 
 
+class WindowRange:
+    """``lo``/``hi`` = the ``trim`` and ``1 - trim`` quantiles of the last ``size`` errors seen (a ring)."""
+
+    def __init__(self, size: int = 10_000, trim: float = 0.05):
+        if size < 2:
+            raise ValueError(f"window must hold at least 2 errors; got {size}")
+        if not 0.0 <= trim < 0.5:
+            raise ValueError(f"window_trim must be in [0, 0.5); got {trim}")
+        self.size, self.trim = int(size), float(trim)
+        self.buf = np.zeros(self.size)
+        self.n = self.pos = 0
+        self.lo, self.hi = np.inf, -np.inf
+
+    def update(self, err) -> None:
+        err = np.asarray(err, dtype=np.float64).ravel()[-self.size:]
+        idx = (self.pos + np.arange(err.size)) % self.size
+        self.buf[idx] = err
+        self.pos = int((self.pos + err.size) % self.size)
+        self.n = min(self.n + err.size, self.size)
+        if self.n:
+            self.lo, self.hi = (float(q) for q in np.quantile(self.buf[:self.n], [self.trim, 1.0 - self.trim]))
+
+    def state_dict(self) -> dict:
+        return {"buf": self.buf.copy(), "n": self.n, "pos": self.pos, "lo": self.lo, "hi": self.hi}
+
+    def load_state_dict(self, s: dict) -> None:
+        self.buf[:] = s["buf"]
+        self.n, self.pos, self.lo, self.hi = int(s["n"]), int(s["pos"]), s["lo"], s["hi"]
+
+
 @dataclass
 class CuriosityConfig:
     """Hyperparameters of CHAC's curiosity (one forward model per level)."""
@@ -111,8 +154,17 @@ class CuriosityConfig:
     """Adam learning rate of the forward models (CHAC ``fw_lr``)."""
     apply_to: str = "all"
     """Which transitions get the bonus: ``all`` (CHAC's code, penalties included) or ``no_penalty``."""
+    normalisation: str = "window"
+    """How e_lo, e_hi are found. ``window``: quantiles of the last ``window`` errors (follows the learning model;
+    this package's default, see the module docstring). ``minmax``: CHAC's min and max of the errors seen, frozen
+    per ``freeze_minmax`` (CHAC's paper and code)."""
     freeze_minmax: bool = True
-    """Freeze min/max once as many errors were seen as the level's buffer holds (CHAC's code)."""
+    """``minmax`` only: freeze min/max once as many errors were seen as the level's buffer holds (CHAC's code);
+    False keeps the all-time min/max (the CHAC paper's plainer reading)."""
+    window: int = 10_000
+    """``window`` only: how many recent errors set the range (about 10 batches of 1024)."""
+    window_trim: float = 0.05
+    """``window`` only: e_lo, e_hi are the trim and 1 - trim quantiles (0 = the window's min and max)."""
     signal: str = "surprise"
     """``surprise``: r_c from the forward model (CHAC). ``constant``: r_c = -1 always and no forward model is
     trained, a control: it keeps CHAC's rescaling of the reward (eta r_e - (1 - eta)) without the surprise."""
@@ -125,6 +177,12 @@ class CuriosityConfig:
             raise ValueError(f"eta must be in [0, 1]; got {self.eta}")
         if self.apply_to not in APPLY_TO:
             raise ValueError(f"apply_to {self.apply_to!r} unknown; allowed: {', '.join(APPLY_TO)}")
+        if self.normalisation not in NORMALISATIONS:
+            raise ValueError(f"normalisation {self.normalisation!r} unknown; allowed: {', '.join(NORMALISATIONS)}")
+        if self.window < 2:
+            raise ValueError(f"window must be >= 2 errors; got {self.window}")
+        if not 0.0 <= self.window_trim < 0.5:
+            raise ValueError(f"window_trim must be in [0, 0.5); got {self.window_trim}")
 
 
 class ForwardModel(nn.Module):
@@ -148,12 +206,17 @@ class Curiosity:
             torch.manual_seed(seed)
             self.model = ForwardModel(obs_dim, act_dim, cfg.hidden)
         self.opt = torch.optim.Adam(self.model.parameters(), lr=cfg.lr)
-        self.minmax = RunningMinMax(capacity if cfg.freeze_minmax else None)
+        if cfg.normalisation == "window":
+            self.minmax: RunningMinMax | WindowRange = WindowRange(cfg.window, cfg.window_trim)
+        else:
+            self.minmax = RunningMinMax(capacity if cfg.freeze_minmax else None)
 
     def error(self, obs, action, next_obs) -> np.ndarray:
+        """Per-sample prediction error; any float dtype in (the model runs in float32, as in train_step)."""
+        obs, action = (torch.as_tensor(np.asarray(x, np.float32)) for x in (obs, action))
         with torch.no_grad():
-            pred = self.model(torch.as_tensor(obs), torch.as_tensor(action)).numpy()
-        return prediction_error(pred, np.asarray(next_obs))
+            pred = self.model(obs, action).numpy()
+        return prediction_error(pred, np.asarray(next_obs, np.float32))
 
     def reward(self, batch: dict, penalty_mask: np.ndarray | None = None) -> tuple[np.ndarray, dict]:
         """The mixed reward for ``batch`` (obs, action, next_obs, reward) and diagnostics; updates min/max."""
@@ -167,7 +230,9 @@ class Curiosity:
         mixed = mix(batch["reward"], r_c, self.config.eta)
         if self.config.apply_to == "no_penalty" and penalty_mask is not None:
             mixed[penalty_mask] = np.asarray(batch["reward"])[penalty_mask]
-        return mixed, {"curiosity_mean": float(r_c.mean()), "fw_error": float(err.mean())}
+        p10, p50, p90 = np.quantile(r_c, [0.1, 0.5, 0.9])  # the distribution, not only its mean (tutorial 05)
+        return mixed, {"curiosity_mean": float(r_c.mean()), "curiosity_p10": float(p10),
+                       "curiosity_p50": float(p50), "curiosity_p90": float(p90), "fw_error": float(err.mean())}
 
     def train_step(self, batch: dict) -> float:
         """One MSE step of the forward model on (s, a) -> s' (none for the constant control: returns 0)."""
@@ -184,6 +249,10 @@ class Curiosity:
         return {"model": self.model.state_dict(), "opt": self.opt.state_dict(), "minmax": self.minmax.state_dict()}
 
     def load_state_dict(self, s: dict) -> None:
+        saved = "window" if "buf" in s["minmax"] else "minmax"
+        if saved != self.config.normalisation:
+            raise ValueError(f"this forward model was saved with curiosity.normalisation={saved!r}, the config says "
+                             f"{self.config.normalisation!r}: load it with --set curiosity.normalisation={saved}")
         self.model.load_state_dict(s["model"])
         self.opt.load_state_dict(s["opt"])
         self.minmax.load_state_dict(s["minmax"])
@@ -201,8 +270,6 @@ def attach(agent, config: CuriosityConfig, seed: int = 0) -> list[Curiosity]:
     here), replaces ``batch["reward"]`` by ``eta r_e + (1 - eta) r_c`` and trains the forward model on the
     same batch. Returns the per-level :class:`Curiosity` objects (the caller checkpoints them).
     """
-    from hrl_edu import hac
-
     models = [Curiosity(agent.obs_dim, lvl.act_dim, config, capacity=lvl.buffer.capacity, seed=seed + 1000 + i)
               for i, lvl in enumerate(agent.levels)]
 
@@ -217,49 +284,35 @@ def attach(agent, config: CuriosityConfig, seed: int = 0) -> list[Curiosity]:
     return models
 
 
-def _chac_classes():
-    """Build the CHAC agent class lazily (hac imports train, which loads this module as a plugin)."""
-    from hrl_edu import hac
+class CHAC(hac.HAC):
+    """HAC whose every level learns from ``eta r_e + (1 - eta) r_c`` (see the module docstring)."""
 
-    class CHAC(hac.HAC):
-        """HAC whose every level learns from ``eta r_e + (1 - eta) r_c`` (see the module docstring)."""
+    def __init__(self, env, config, learner_config, curiosity_config: CuriosityConfig, seed: int = 0):
+        super().__init__(env, config, learner_config, seed=seed)
+        self.curiosity_config = curiosity_config
+        self.curiosity = attach(self, curiosity_config, seed)
 
-        def __init__(self, env, config, learner_config, curiosity_config: CuriosityConfig, seed: int = 0):
-            super().__init__(env, config, learner_config, seed=seed)
-            self.curiosity_config = curiosity_config
-            self.curiosity = attach(self, curiosity_config, seed)
+    def state_dict(self) -> dict:
+        return {**super().state_dict(), "curiosity": [c.state_dict() for c in self.curiosity]}
 
-        def state_dict(self) -> dict:
-            return {**super().state_dict(), "curiosity": [c.state_dict() for c in self.curiosity]}
-
-        def load_state_dict(self, state: dict) -> None:
-            super().load_state_dict(state)
-            if "curiosity" not in state:
-                raise ValueError("this checkpoint has no forward models: it was saved by plain HAC, not CHAC")
-            for c, s in zip(self.curiosity, state["curiosity"], strict=True):
-                c.load_state_dict(s)
-
-    return CHAC
+    def load_state_dict(self, state: dict) -> None:
+        super().load_state_dict(state)
+        if "curiosity" not in state:
+            raise ValueError("this checkpoint has no forward models: it was saved by plain HAC, not CHAC")
+        for c, s in zip(self.curiosity, state["curiosity"], strict=True):
+            c.load_state_dict(s)
 
 
-def _register() -> None:
-    from hrl_edu import hac
-    from hrl_edu import train as _train
-
-    base = _train.ALGORITHMS["hac"]
-    CHAC = _chac_classes()
-
-    def defaults(env, preset):
-        return {**base.defaults(env, preset), "curiosity": CuriosityConfig()}
-
-    def build(env, sections, seed):
-        cfg = sections["hac"]
-        return CHAC(env, cfg, sections[cfg.learner], sections["curiosity"], seed=seed)
-
-    _train.register("chac", _train.AlgoSpec(defaults, build, default_steps=base.default_steps,
-                                            train_defaults=base.train_defaults,
-                                            doc="Curious HAC (Röder et al. 2020): HAC + per-level forward-model curiosity"))
-    hac.CHAC = CHAC
+def _defaults(env, preset):
+    return {**hac.SPEC.defaults(env, preset), "curiosity": CuriosityConfig()}
 
 
-_register()
+def _build(env, sections, seed):
+    cfg = sections["hac"]
+    return CHAC(env, cfg, sections[cfg.learner], sections["curiosity"], seed=seed)
+
+
+#: what :func:`hrl_edu.train._load_plugins` registers (importing this module registers nothing)
+ALGORITHM_SPECS = {"chac": _train.AlgoSpec(_defaults, _build, default_steps=hac.SPEC.default_steps,
+                                           train_defaults=hac.SPEC.train_defaults,
+                                           doc="Curious HAC (Röder et al. 2020): HAC + per-level forward-model curiosity")}

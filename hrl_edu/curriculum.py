@@ -16,7 +16,17 @@ Difficulty here (weights are fields; statistics are exponential moving averages 
     D_i = w_r\,(1 - \hat r_i) + w_h\,(1 - \hat h_i) + w_s\,(1 - \bar s_i)
 
 where :math:`\bar s_i \in [0,1]` is the smoothed success rate and :math:`\hat r_i, \hat h_i` are the smoothed reward
-and entropy min-max normalised *across sub-goals* to [0, 1] (0.5 when all are equal).
+and entropy scaled to [0, 1]:
+
+* ``scaling="running"`` (default): by the running range of that statistic, the lowest and highest smoothed value
+  any sub-goal has had so far, :math:`\hat x_i = (x_i - x_{lo})/(x_{hi} - x_{lo})`. A small difference between
+  sub-goals stays a small difference in :math:`D`.
+* ``scaling="across"``: min-max *across sub-goals* at this moment (the literal reading of the paper's "scores").
+  With two sub-goals each term is then exactly 0 or 1 whenever the two values differ at all, so noise in the
+  entropy (which SAC's temperature holds near one target) flips :math:`D` by a full unit.
+
+Sub-goals never practised have no statistics: they take no part in the scaling and get the mean difficulty of the
+practised ones (with none practised, every variant is uniform).
 
 **The trap in the paper's formula.** :math:`\exp(-D_i/\tau)` gives the *easiest* sub-goals the highest
 probability, so a sub-goal that is failing gets practised least: the opposite of a curriculum that pushes the
@@ -42,6 +52,7 @@ from dataclasses import dataclass
 import numpy as np
 
 VARIANTS = ("paper", "reverse", "learning_progress")
+SCALINGS = ("running", "across")
 
 
 def softmax(scores, tau: float) -> np.ndarray:
@@ -61,15 +72,36 @@ def minmax(x: np.ndarray) -> np.ndarray:
     return np.full_like(x, 0.5) if span < 1e-12 else (x - x.min()) / span
 
 
-def difficulty(reward, entropy, success, weights=(1.0, 1.0, 1.0)) -> np.ndarray:
-    """:math:`D_i = w_r(1-\\hat r_i) + w_h(1-\\hat h_i) + w_s(1-s_i)` (pure; see the module docstring)."""
+def in_range(x: np.ndarray, lo: float, hi: float) -> np.ndarray:
+    """Scale to [0, 1] by a given range (e.g. a running one), clipped; an empty range gives 0.5."""
+    x = np.asarray(x, dtype=np.float64)
+    return np.full_like(x, 0.5) if not hi - lo > 1e-12 else np.clip((x - lo) / (hi - lo), 0.0, 1.0)
+
+
+def difficulty(reward, entropy, success, weights=(1.0, 1.0, 1.0), ranges=None, visited=None) -> np.ndarray:
+    """:math:`D_i = w_r(1-\\hat r_i) + w_h(1-\\hat h_i) + w_s(1-s_i)` (pure; see the module docstring).
+
+    ``ranges``: ``((r_lo, r_hi), (h_lo, h_hi))`` scale reward and entropy (``scaling="running"``); None scales
+    min-max across the sub-goals (``"across"``). ``visited`` (bool per sub-goal, default all): only those are
+    scaled; the others get the mean difficulty of the visited ones."""
     reward, entropy, success = (np.asarray(v, dtype=np.float64) for v in (reward, entropy, success))
     if not reward.shape == entropy.shape == success.shape or reward.ndim != 1:
         raise ValueError(f"reward, entropy, success must be 1-D of one length; got {reward.shape}, {entropy.shape}, {success.shape}")
     w = np.asarray(weights, dtype=np.float64)
     if w.shape != (3,):
         raise ValueError(f"weights must be 3 numbers (reward, entropy, success); got shape {w.shape}")
-    return w[0] * (1 - minmax(reward)) + w[1] * (1 - minmax(entropy)) + w[2] * (1 - success)
+    seen = np.ones(reward.shape, bool) if visited is None else np.asarray(visited, bool)
+    d = np.zeros_like(reward)
+    if not seen.any():
+        return d
+    if ranges is None:
+        r_hat, h_hat = minmax(reward[seen]), minmax(entropy[seen])
+    else:
+        (r_lo, r_hi), (h_lo, h_hi) = ranges
+        r_hat, h_hat = in_range(reward[seen], r_lo, r_hi), in_range(entropy[seen], h_lo, h_hi)
+    d[seen] = w[0] * (1 - r_hat) + w[1] * (1 - h_hat) + w[2] * (1 - success[seen])
+    d[~seen] = d[seen].mean()
+    return d
 
 
 @dataclass
@@ -86,8 +118,13 @@ class CurriculumConfig:
     """EMA step of the tracked statistics (1 = only the last episode counts)."""
     slow_smoothing: float = 0.02
     """EMA step of the slow success average, for learning progress (must be < smoothing)."""
+    scaling: str = "running"
+    """How reward and entropy are put on [0, 1]: ``running`` (the running range of each statistic over all
+    sub-goals and time) or ``across`` (min-max across sub-goals now: 0 or 1 with two sub-goals)."""
 
     def __post_init__(self):
+        if self.scaling not in SCALINGS:
+            raise ValueError(f"scaling {self.scaling!r} unknown; allowed: {', '.join(SCALINGS)}")
         if self.variant not in VARIANTS:
             raise ValueError(f"variant {self.variant!r} unknown; allowed: {', '.join(VARIANTS)}")
         if not self.tau > 0:
@@ -115,6 +152,7 @@ class DynamicCurriculum:
         self.success = np.zeros(self.n)
         self.success_slow = np.zeros(self.n)
         self.counts = np.zeros(self.n, dtype=np.int64)
+        self.ranges = np.array([[np.inf, -np.inf], [np.inf, -np.inf]])  # running (lo, hi) of reward, entropy
 
     def update(self, i: int, reward: float, entropy: float, success: float) -> None:
         """Fold one episode (or N steps) of sub-goal ``i`` into its moving averages."""
@@ -130,12 +168,20 @@ class DynamicCurriculum:
             self.success[i] += a * (success - self.success[i])
             self.success_slow[i] += b * (success - self.success_slow[i])
         self.counts[i] += 1
+        for row, x in enumerate((self.reward[i], self.entropy[i])):  # the running range of the smoothed values
+            self.ranges[row] = min(self.ranges[row, 0], x), max(self.ranges[row, 1], x)
 
     def difficulty(self) -> np.ndarray:
-        return difficulty(self.reward, self.entropy, self.success, self.config.weights)
+        ranges = None if self.config.scaling == "across" else self.ranges
+        return difficulty(self.reward, self.entropy, self.success, self.config.weights, ranges, self.counts > 0)
 
     def learning_progress(self) -> np.ndarray:
-        return np.abs(self.success - self.success_slow)
+        """:math:`|\\bar s^{fast} - \\bar s^{slow}|`; a sub-goal never practised gets the mean of the practised."""
+        lp = np.abs(self.success - self.success_slow)
+        seen = self.counts > 0
+        if seen.any():
+            lp[~seen] = lp[seen].mean()
+        return lp
 
     def scores(self) -> np.ndarray:
         """What the softmax ranks: -D (paper), +D (reverse) or LP (learning progress)."""
@@ -152,13 +198,19 @@ class DynamicCurriculum:
         return int(self.rng.choice(self.n, p=self.probabilities()))
 
     def state_dict(self) -> dict:
-        return {k: getattr(self, k).copy() for k in ("reward", "entropy", "success", "success_slow", "counts")} | {
-            "rng": self.rng.bit_generator.state
-        }
+        keys = ("reward", "entropy", "success", "success_slow", "counts", "ranges")
+        return {k: getattr(self, k).copy() for k in keys} | {"rng": self.rng.bit_generator.state}
 
     def load_state_dict(self, state: dict) -> None:
+        """Restore; a state saved before the running ranges existed gets them from its visited sub-goals' values."""
         for k in ("reward", "entropy", "success", "success_slow", "counts"):
             getattr(self, k)[:] = state[k]
+        if "ranges" in state:
+            self.ranges[:] = state["ranges"]
+        else:
+            seen = self.counts > 0
+            for row, x in enumerate((self.reward[seen], self.entropy[seen])):
+                self.ranges[row] = (x.min(), x.max()) if x.size else (np.inf, -np.inf)
         self.rng.bit_generator.state = state["rng"]
 
 

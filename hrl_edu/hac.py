@@ -1190,14 +1190,13 @@ def _build(env: gym.Env, sections: dict, seed: int) -> HAC:
     return HAC(env, cfg, sections[cfg.learner], seed=seed)
 
 
-_train.register(
-    "hac",
-    _train.AlgoSpec(
+#: what :func:`hrl_edu.train._load_plugins` registers (importing this module registers nothing)
+SPEC = _train.AlgoSpec(
         _defaults,
         _build,
         default_steps=200_000,
         train_defaults={"eval_every": 10_000},
         doc="Hierarchical Actor-Critic (Levy et al. 2019): k levels of DDPG with hindsight actions, "
         "hindsight goals and subgoal testing",
-    ),
 )
+ALGORITHM_SPECS = {"hac": SPEC}

@@ -517,7 +517,8 @@ class HSAC:
                     for _ in range(cfg.meta_gradient_steps):
                         for key, v in self.meta.update(self._meta_batch()).items():
                             losses[f"meta_{key}"].append(v)
-                self.curriculum.update(o, float(np.mean(shaped)), float(self.sub_entropy[o]), float(reached))
+                if cfg.curriculum:  # hsac (no curriculum) neither updates nor logs one
+                    self.curriculum.update(o, float(np.mean(shaped)), float(self.sub_entropy[o]), float(reached))
         if on_step is not None:
             on_step([])
         stats = {"steps": steps, "return": total, "is_success": float(info.get("is_success", 0.0)),
@@ -527,7 +528,7 @@ class HSAC:
         if train:
             for who in ("curriculum", "uniform", "meta"):
                 stats[f"chosen_{who}"] = chosen[who] / n_options
-            for i, p in enumerate(self.curriculum.probabilities()):
+            for i, p in enumerate(self.curriculum.probabilities() if cfg.curriculum else ()):
                 stats[f"p_{self.subgoals[i].name}"] = float(p)
         stats.update({key: float(np.mean(v)) for key, v in losses.items()})
         return stats
@@ -656,5 +657,5 @@ def _spec(curriculum: bool) -> _train.AlgoSpec:
     return _train.AlgoSpec(defaults, build, default_steps=10_000, doc=doc)
 
 
-_train.register("hsac-dcl", _spec(True))
-_train.register("hsac", _spec(False))
+#: what :func:`hrl_edu.train._load_plugins` registers (importing this module registers nothing)
+ALGORITHM_SPECS = {"hsac-dcl": _spec(True), "hsac": _spec(False)}

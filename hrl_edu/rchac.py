@@ -40,7 +40,8 @@ Pseudocode, one training episode::
 
     HAC episode, with project_to_subgoal := phi_bar and level-0 goals phi_bar(s0) + Delta
     store every primitive state (with its episode id and task goal); count its latent cell (novelty)
-    after each top-level attempt: potential[cell(phi(s0))] += |phi(s_end) - z*|
+    after an attempt at an active choice z*: potential[cell(z*)] += |phi(s_end) - z*|      (HESS)
+    every future_every episodes: novelty[cell] <- mean future count of the top level's decision states
     HAC updates; level-0 batches: r, terminated <- reward(phi_bar(s'), z*)   (then curiosity for rchac)
     if due(episode): rank <- triplet loss (hac-reg) or -Q_top (rchac); Representation.update(store, rank)
 
@@ -71,6 +72,8 @@ from hrl_edu import train as _train
 from hrl_edu.envs.base import success_reward
 
 RANKINGS = ("loss", "critic")
+NOVELTIES = ("future", "visits")
+POTENTIALS = ("hess", "start_all")
 
 
 @dataclass
@@ -95,8 +98,18 @@ class HACRegConfig:
     """HESS's active subgoal choice (novelty + potential) when the top level explores."""
     candidates: int = 500
     """Stored states drawn as candidates for an active choice."""
-    radius: float = 20.0
-    """Active choice: candidates within this raw-latent distance of phi(s) (HESS: 20)."""
+    radius: float | None = None
+    """Active choice: candidates within this raw-latent distance of phi(s). None: ``subgoal_bound * latent_scale
+    - push``, so a chosen and pushed point always lies inside the top level's action box (nothing clipped).
+    HESS uses 20 with its action range 20; a radius beyond the box gets the choice clipped (``active_clipped``)."""
+    novelty: str = "future"
+    """``future``: HESS's future counts along the top level's decision states (recomputed every ``future_every``
+    episodes); ``visits``: the plain visit count of the candidate's cell."""
+    future_every: int = 10
+    """Episodes between recomputations of the future-count table (HESS: 10)."""
+    potential: str = "hess"
+    """``hess``: the potential is keyed by the cell of the chosen subgoal and updated after active choices only
+    (HESS's code). ``start_all``: keyed by the cell the attempt starts in, after every top-level attempt."""
     potential_weight: float = 10.0
     """Active choice: score = novelty + weight * potential, both scaled to [0, 1] over the candidates."""
     push: float = 5.0
@@ -107,13 +120,19 @@ class HACRegConfig:
     def __post_init__(self):
         if self.ranking not in RANKINGS:
             raise ValueError(f"ranking {self.ranking!r} unknown; allowed: {', '.join(RANKINGS)}")
+        if self.novelty not in NOVELTIES:
+            raise ValueError(f"novelty {self.novelty!r} unknown; allowed: {', '.join(NOVELTIES)}")
+        if self.potential not in POTENTIALS:
+            raise ValueError(f"potential {self.potential!r} unknown; allowed: {', '.join(POTENTIALS)}")
+        if self.radius is not None and not self.radius > 0:
+            raise ValueError(f"radius must be None or > 0; got {self.radius!r}")
         for name in ("subgoal_bound", "threshold", "latent_scale"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be > 0; got {getattr(self, name)!r}")
         if self.threshold >= self.subgoal_bound:
             raise ValueError(f"threshold={self.threshold} must be below subgoal_bound={self.subgoal_bound}: "
                              "otherwise every subgoal counts as reached at once")
-        for name in ("store_size", "candidates", "success_window"):
+        for name in ("store_size", "candidates", "success_window", "future_every"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1; got {getattr(self, name)!r}")
 
@@ -142,6 +161,10 @@ class HACReg(_hac.HAC):
         self.batch_hooks.append(self._recompute_hook)
         self.act_rng = np.random.default_rng([seed, 2001])  # active choices: their own stream
         self._attempt_goal = None
+        self._attempt_active = False  # whether the current top-level attempt pursues an active choice
+        self._start_of_attempt = None
+        self._boundary: deque = deque(maxlen=hr_config.store_size)  # (episode, state) where the top level decided
+        self.future_table: dict[tuple, float] = {}
 
     # ------------------------------------------------------------------ the learned subgoal space
     def _subgoal_space(self, u):
@@ -157,25 +180,71 @@ class HACReg(_hac.HAC):
         goal = (start + action).astype(np.float32) if self.hr.relative_subgoals else action
         if level == self.config.levels - 1:
             self._attempt_goal = goal  # for the potential, once the attempt is over
+            if self._training:
+                self._boundary.append((self.train_episodes, np.array(self._state, np.float32)))
         return goal
 
     def _achieved_action(self, level, start):
-        if level == self.config.levels - 1 and self._attempt_goal is not None:  # the potential: how close the attempt got
-            z0_raw = start * self.hr.latent_scale
-            miss = float(np.linalg.norm((self._sub - self._attempt_goal) * self.hr.latent_scale))
-            self.potential.add(z0_raw, miss)
         return self._sub - start if self.hr.relative_subgoals else self._sub
+
+    def _run_level(self, i, goal, testing):
+        missed = super()._run_level(i, goal, testing)
+        if i == self.config.levels - 2 and self._training and self._attempt_goal is not None:
+            self._attempt_over(self._start_of_attempt)
+        return missed
+
+    def _attempt_over(self, start) -> None:
+        """The potential, once a top-level attempt is over: how far (raw latent) it ended from its target."""
+        if self.hr.potential == "hess" and not self._attempt_active:
+            return
+        kappa = self.hr.latent_scale
+        miss = float(np.linalg.norm((self._sub - self._attempt_goal) * kappa))
+        key = self._attempt_goal if self.hr.potential == "hess" else start
+        self.potential.add(np.asarray(key) * kappa, miss)
+        self._attempt_active = False
 
     def _propose(self, lvl, goal, explore):
         action = lvl.learner.act(self._state, goal, explore)
         top = self.config.levels - 1
+        if lvl.index == top:
+            self._attempt_active = False
+            self._start_of_attempt = np.array(self._sub, np.float32)
         if (lvl.index == top and explore and self.hr.active and self.rep.updates > 0 and self._store_n > 0
                 and self.act_rng.random() < self.p_active()):
             chosen = self._active_choice()
             if chosen is not None:
-                action = np.clip(chosen, self.sub_low, self.sub_high).astype(np.float32)  # an action of the box
+                clipped = np.clip(chosen, self.sub_low, self.sub_high).astype(np.float32)  # an action of the box
                 self.reg_stats["active_choices"] = self.reg_stats.get("active_choices", 0) + 1
+                self.reg_stats["active_clipped"] = (self.reg_stats.get("active_clipped", 0)
+                                                    + int(not np.allclose(clipped, chosen)))
+                action = clipped
+                self._attempt_active = True
         return action
+
+    def search_radius(self) -> float:
+        """The active choice's radius in raw latent units (see ``HACRegConfig.radius``)."""
+        if self.hr.radius is not None:
+            return self.hr.radius
+        return max(self.hr.subgoal_bound * self.hr.latent_scale - self.hr.push, 1e-6)
+
+    def novelty_of(self, z) -> np.ndarray:
+        """Novelty of latent points: HESS's future count of their cell (``novelty="future"``; cells without a
+        decision state fall back to their visit count), or the plain visit count (``"visits"``)."""
+        visits = self.novelty.count(z)
+        if self.hr.novelty == "visits" or not self.future_table:
+            return visits
+        keys = self.novelty.keys(z)
+        return np.array([self.future_table.get(k, v) for k, v in zip(keys, visits, strict=True)])
+
+    def update_future_table(self) -> None:
+        """Recompute HESS's future counts along each stored episode's top-level decision states, current phi."""
+        if not self._boundary:
+            self.future_table = {}
+            return
+        eps = np.array([e for e, _ in self._boundary])
+        z = self.rep(np.stack([s for _, s in self._boundary]))
+        cuts = np.flatnonzero(np.diff(eps)) + 1
+        self.future_table = reg.cell_future_counts(np.split(z, cuts), self.novelty)
 
     def p_active(self) -> float:
         """HESS's probability of an active choice, from the recent training success rate."""
@@ -184,11 +253,11 @@ class HACReg(_hac.HAC):
     def _active_choice(self) -> np.ndarray | None:
         idx = self.act_rng.integers(0, self._store_n, min(self.hr.candidates, self._store_n))
         cand = self.rep(self._store_s[idx])
-        nov = self.novelty.count(cand)
+        nov = self.novelty_of(cand)
         pot = self.potential.value(cand)
         scale = lambda x: x / x.max() if x.max() > 0 else x  # noqa: E731 - both terms in [0, 1]
         z_now = self._sub * self.hr.latent_scale
-        z = reg.choose_subgoal(z_now, cand, scale(nov), scale(pot), self.hr.radius, self.hr.potential_weight,
+        z = reg.choose_subgoal(z_now, cand, scale(nov), scale(pot), self.search_radius(), self.hr.potential_weight,
                                self.hr.push)
         if z is None:
             return None
@@ -215,7 +284,7 @@ class HACReg(_hac.HAC):
 
     # ------------------------------------------------------------------ the episode
     def run_episode(self, env, train, seed=None, on_step=None, *, update=True):
-        self._attempt_goal = None
+        self._attempt_goal, self._attempt_active = None, False
         first = self._store_pos
         stats = super().run_episode(env, train, seed=seed, on_step=on_step, update=update)
         if not train:
@@ -227,6 +296,8 @@ class HACReg(_hac.HAC):
         self._recent.append(stats["is_success"])
         if self.rep.due(self.train_episodes):
             stats.update(self.update_representation())
+        if self.hr.novelty == "future" and self.train_episodes % self.hr.future_every == 0:
+            self.update_future_table()
         stats["p_active"] = self.p_active()
         stats.update(self.reg_stats)
         self.reg_stats = {}
@@ -238,9 +309,10 @@ class HACReg(_hac.HAC):
         rank = None
         if self.hr.ranking == "critic":
             rank = -self.top_values(states, goals)  # highest value = best fitted
-        out = self.rep.update(states, eps, self._store_p[order], rank=rank)
+        out = self.rep.update(states, eps, self._store_p[order], rank=rank, episode=self.train_episodes)
         self._store_p[order] = out["priorities"]
-        result = {"phi_slowness_loss": float(np.mean(out["slowness_loss"][-50:])), "phi_updates": self.rep.updates}
+        result = {"phi_slowness_loss": float(np.mean(out["slowness_loss"][-50:])), "phi_updates": self.rep.updates,
+                  "phi_drift": out["drift"], "phi_stable_weight": out["stable_weight"]}
         if out["stability_loss"]:
             result["phi_stability_loss"] = float(np.mean(out["stability_loss"][-50:]))
         return result
@@ -288,7 +360,8 @@ class HACReg(_hac.HAC):
         states, goals, eps, order = self._stored()
         return {**super().resume_state(), "store": {"s": states, "g": goals, "ep": eps, "p": self._store_p[order]},
                 "novelty": dict(self.novelty.counts), "potential": dict(self.potential.total),
-                "recent": list(self._recent), "act_rng": self.act_rng.bit_generator.state}
+                "recent": list(self._recent), "act_rng": self.act_rng.bit_generator.state,
+                "boundary": list(self._boundary), "future_table": dict(self.future_table)}
 
     def load_resume_state(self, state: dict) -> None:
         super().load_resume_state(state)
@@ -303,6 +376,9 @@ class HACReg(_hac.HAC):
         self._recent.clear()
         self._recent.extend(state["recent"])
         self.act_rng.bit_generator.state = state["act_rng"]
+        self._boundary.clear()
+        self._boundary.extend(state.get("boundary", []))
+        self.future_table = dict(state.get("future_table", {}))
 
 
 class RCHAC(HACReg):
@@ -327,8 +403,8 @@ class RCHAC(HACReg):
 
 # ------------------------------------------------------------------------------- registration
 
-def _register() -> None:
-    base = _train.ALGORITHMS["hac"]
+def _specs() -> dict[str, _train.AlgoSpec]:
+    base = _hac.SPEC
 
     def defaults_reg(env, preset):
         return {**base.defaults(env, preset), "regularisation": reg.RegularisationConfig(), "hac_reg": HACRegConfig()}
@@ -346,12 +422,13 @@ def _register() -> None:
         return RCHAC(env, cfg, s[cfg.learner], s["regularisation"], s["hac_reg"], s["curiosity"], seed=seed)
 
     common = {"default_steps": base.default_steps, "train_defaults": base.train_defaults}
-    _train.register("hac-reg", _train.AlgoSpec(defaults_reg, build_reg, doc="HAC in a learned, stable subgoal "
-                                               "space (HESS's representation, Li et al. 2022)", **common))
-    _train.register("rchac", _train.AlgoSpec(defaults_rchac, build_rchac, doc="RCHAC: HAC + HESS's representation "
-                                             "+ CHAC's curiosity, anchored states ranked by the critic", **common))
+    return {"hac-reg": _train.AlgoSpec(defaults_reg, build_reg, doc="HAC in a learned, stable subgoal "
+                                       "space (HESS's representation, Li et al. 2022)", **common),
+            "rchac": _train.AlgoSpec(defaults_rchac, build_rchac, doc="RCHAC: HAC + HESS's representation "
+                                     "+ CHAC's curiosity, anchored states ranked by the critic", **common)}
 
 
-_register()
+#: what :func:`hrl_edu.train._load_plugins` registers (importing this module registers nothing)
+ALGORITHM_SPECS = _specs()
 
-__all__ = ["HACReg", "HACRegConfig", "RCHAC", "RANKINGS"]
+__all__ = ["HACReg", "HACRegConfig", "RCHAC", "RANKINGS", "NOVELTIES", "POTENTIALS"]

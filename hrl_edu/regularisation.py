@@ -16,7 +16,13 @@ best-fitted states (lowest triplet loss) penalise moving away from the previous 
 
 .. math::
 
-    L = L_\text{slow} + \lambda \cdot \operatorname{mean}_{s \in S_k} \lVert \phi(s) - \phi_\text{old}(s) \rVert^2 .
+    L = L_\text{slow} + \lambda(e) \cdot \operatorname{mean}_{s \in S_k} \overline{(\phi(s) - \phi_\text{old}(s))^2} ,
+    \qquad \lambda(e) = \begin{cases} f\,\lambda & e \le E \\ \lambda & e > E \end{cases}
+
+with the squared difference *averaged* over the latent dimensions (HESS's code; ``stable_reduce="sum"`` sums them,
+d times larger) and HESS's schedule: :math:`\lambda = 0.1` after episode :math:`E = 500` and
+:math:`f\lambda = 0.001` before it (``stable_coeff``, ``stable_early_factor``, ``stable_switch``;
+``stable_coeff=0`` switches the term off altogether).
 
 ``stable_selection="paper"`` takes the k% *lowest*-loss states (the paper's "best fitted"); ``"code"`` takes
 ``argsort(p)[int(kN):]`` as HESS's released code does, i.e. everything *except* the k% best fitted. docs/reference.md section 4
@@ -28,7 +34,10 @@ drawn from the highest-:math:`p` half (``hi_ratio``), so training focuses where 
 **Active subgoal choice.** Count-based *novelty* of latent cells (a grid of cell size 3 over z) and a *potential*
 per cell (how close past subgoals from there got, accumulated): among candidate states within ``radius`` of the
 current latent state, pick the one minimising ``novelty + potential_weight * potential`` and push it a further
-``delta`` along the direction from the current state. It is used with probability
+``delta`` along the direction from the current state. HESS's novelty is a *future* count: along the states where
+the high level decides, :math:`N_t = n(z_t) + 0.99\,N_{t+1}` (:func:`future_counts`), averaged per cell, so a
+cell is novel when little was visited *after* it, not only in it. HESS's potential is keyed by the cell of the
+*chosen* subgoal and updated after *active* choices only. It is used with probability
 
 .. math::
 
@@ -62,11 +71,27 @@ def slowness_loss(z_t: torch.Tensor, z_next: torch.Tensor, z_far: torch.Tensor, 
     return near + far
 
 
-def stability_loss(z: torch.Tensor, z_old: torch.Tensor, weight: float) -> torch.Tensor:
-    """:math:`\\lambda \\cdot \\operatorname{mean} \\lVert z - z_\\text{old} \\rVert^2` over the rows given (the selected states)."""
+REDUCTIONS = ("mean", "sum")
+
+
+def stability_loss(z: torch.Tensor, z_old: torch.Tensor, weight: float, reduce: str = "mean") -> torch.Tensor:
+    """:math:`\\lambda \\cdot` the mean over rows of the squared drift :math:`(z - z_\\text{old})^2`, averaged
+    over the latent dimensions (``reduce="mean"``, HESS's code) or summed over them (``"sum"``)."""
+    if reduce not in REDUCTIONS:
+        raise ValueError(f"stable_reduce {reduce!r} unknown; allowed: {', '.join(REDUCTIONS)}")
     if z.shape[0] == 0:
         return z.sum() * 0.0
-    return weight * ((z - z_old) ** 2).sum(-1).mean()
+    sq = (z - z_old) ** 2
+    return weight * (sq.mean(-1) if reduce == "mean" else sq.sum(-1)).mean()
+
+
+def stability_weight(episode: int | None, coeff: float, early_factor: float = 0.01, switch: int = 500) -> float:
+    """HESS's schedule of lambda: ``early_factor * coeff`` up to episode ``switch``, ``coeff`` after it.
+
+    HESS: 0.001 rising to 0.1 after episode 500 (coeff 0.1, factor 0.01). ``episode=None`` gives ``coeff``."""
+    if episode is None or episode > switch:
+        return float(coeff)
+    return float(early_factor * coeff)
 
 
 def select_stable(losses, k: float = 0.3, mode: str = "paper") -> np.ndarray:
@@ -129,6 +154,23 @@ def future_counts(counts_along: np.ndarray, gamma: float = 0.99) -> np.ndarray:
     return out
 
 
+def cell_future_counts(trajectories, counts: LatentCounts, gamma: float = 0.99) -> dict[tuple, float]:
+    """HESS's novelty table: per latent cell, the mean future count of the boundary states that fell in it.
+
+    ``trajectories`` is a list of (T_i, d) arrays of latent states where the high level decided, in time order;
+    along each, :func:`future_counts` of their visit counts; each cell gets the mean over its states."""
+    sums: dict[tuple, float] = defaultdict(float)
+    ns: dict[tuple, int] = defaultdict(int)
+    for z in trajectories:
+        z = np.atleast_2d(np.asarray(z, dtype=np.float64))
+        if not len(z):
+            continue
+        for k, v in zip(counts.keys(z), future_counts(counts.count(z), gamma), strict=True):
+            sums[k] += float(v)
+            ns[k] += 1
+    return {k: sums[k] / ns[k] for k in sums}
+
+
 class LatentPotential:
     """Per latent cell, the accumulated final distance to the subgoals set from there (lower = reachable)."""
 
@@ -136,8 +178,9 @@ class LatentPotential:
         self.grid = LatentCounts(cell)
         self.total: dict[tuple, float] = defaultdict(float)
 
-    def add(self, z_start, final_distance: float) -> None:
-        for k in self.grid.keys(z_start):
+    def add(self, z_key, final_distance: float) -> None:
+        """Add ``final_distance`` to the cell of ``z_key`` (HESS: the chosen subgoal's cell)."""
+        for k in self.grid.keys(z_key):
             self.total[k] += float(final_distance)  # a running sum, as HESS's code keeps it
 
     def value(self, z) -> np.ndarray:
@@ -191,7 +234,13 @@ class RegularisationConfig:
     stable_selection: str = "paper"
     """``paper``: the k% best-fitted states; ``code``: HESS's released slice argsort(p)[int(kN):]."""
     stable_coeff: float = 0.1
-    """Weight lambda of the stability term (HESS: 0.001 rising to 0.1)."""
+    """Weight lambda of the stability term after episode ``stable_switch`` (HESS: 0.1); 0 switches it off."""
+    stable_early_factor: float = 0.01
+    """lambda up to episode ``stable_switch`` is this times ``stable_coeff`` (HESS: 0.001 = 0.01 x 0.1)."""
+    stable_switch: int = 500
+    """Training episode after which lambda = ``stable_coeff`` (HESS: 500; 0 gives a constant lambda)."""
+    stable_reduce: str = "mean"
+    """Squared drift averaged over latent dimensions (``mean``, HESS's code) or summed (``sum``, d times larger)."""
     hi_ratio: float = 0.5
     """Triplets are drawn from this share of highest-loss states (prioritised sampling)."""
     cell: float = 3.0
@@ -201,6 +250,11 @@ class RegularisationConfig:
         self.hidden = tuple(self.hidden)
         if self.stable_selection not in SELECTIONS:
             raise ValueError(f"stable_selection {self.stable_selection!r} unknown; allowed: {', '.join(SELECTIONS)}")
+        if self.stable_reduce not in REDUCTIONS:
+            raise ValueError(f"stable_reduce {self.stable_reduce!r} unknown; allowed: {', '.join(REDUCTIONS)}")
+        if self.stable_coeff < 0 or self.stable_early_factor < 0 or self.stable_switch < 0:
+            raise ValueError(f"stable_coeff, stable_early_factor, stable_switch must be >= 0; got {self.stable_coeff}, "
+                             f"{self.stable_early_factor}, {self.stable_switch}")
         for name in ("latent_dim", "c", "interval", "first_update", "steps_per_update", "batch_size"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1; got {getattr(self, name)}")
@@ -238,19 +292,22 @@ class Representation:
         return pick, pick + 1, pick + c
 
     def update(self, states: np.ndarray, ep_ids: np.ndarray, priorities: np.ndarray | None = None,
-               rank: np.ndarray | None = None) -> dict:
+               rank: np.ndarray | None = None, episode: int | None = None) -> dict:
         """One scheduled round: freeze phi_old, then ``steps_per_update`` triplet steps with the stability term.
 
         ``states`` (N, obs_dim) are consecutive states of stored trajectories and ``ep_ids`` (N,) which trajectory
         each belongs to. ``rank`` (N,), lower = better fitted, chooses the states the stability term anchors
         (default: the priorities, i.e. each state's last triplet loss, HESS; RCHAC ranks by the critic's value).
-        Returns the losses, the updated per-state priorities and the anchored indices (``stable``).
+        ``episode`` (training episodes so far) sets lambda by HESS's schedule (:func:`stability_weight`; None: the
+        final ``stable_coeff``). Returns the losses, the updated per-state priorities, the anchored indices
+        (``stable``), lambda (``stable_weight``) and the mean drift of phi over the round (``drift``).
         """
         cfg = self.config
         states = np.asarray(states, np.float32)
         ep_ids = np.asarray(ep_ids)
         p = np.ones(len(states)) if priorities is None else np.asarray(priorities, dtype=np.float64).copy()
-        regularise = self.phi_old is not None
+        weight = stability_weight(episode, cfg.stable_coeff, cfg.stable_early_factor, cfg.stable_switch)
+        regularise = self.phi_old is not None and weight > 0
         self.phi_old = copy.deepcopy(self.phi).requires_grad_(False)
         if rank is not None and np.shape(rank) != (len(states),):
             raise ValueError(f"rank must have one value per state, shape ({len(states)},); got {np.shape(rank)}")
@@ -264,7 +321,7 @@ class Representation:
             loss = per.mean()
             if regularise and stable.size:
                 rows = stable[self.rng.integers(0, stable.size, min(cfg.batch_size, stable.size))]
-                st = stability_loss(self.phi(S[rows]), self.phi_old(S[rows]), cfg.stable_coeff)
+                st = stability_loss(self.phi(S[rows]), self.phi_old(S[rows]), weight, cfg.stable_reduce)
                 loss = loss + st
                 stab_hist.append(float(st.detach()))
             self.opt.zero_grad(set_to_none=True)
@@ -273,7 +330,10 @@ class Representation:
             p[a] = per.detach().numpy()  # prioritisation: remember how badly each anchor fits
             slow_hist.append(float(per.detach().mean()))
         self.updates += 1
-        return {"slowness_loss": slow_hist, "stability_loss": stab_hist, "priorities": p, "stable": stable}
+        with torch.no_grad():  # how far phi moved this round (raw latent units), an instrument of its stability
+            drift = float(torch.linalg.vector_norm(self.phi(S) - self.phi_old(S), dim=-1).mean()) if len(S) else 0.0
+        return {"slowness_loss": slow_hist, "stability_loss": stab_hist, "priorities": p, "stable": stable,
+                "stable_weight": weight, "drift": drift}
 
     def state_dict(self) -> dict:
         return {"phi": self.phi.state_dict(), "phi_old": None if self.phi_old is None else self.phi_old.state_dict(),

@@ -18,7 +18,8 @@ The loop (the same for every algorithm; an *agent* owns how an episode is played
             append a row to metrics.csv; save checkpoint.pt and resume.pt
 
 Flat agents (``sac``, ``sac-her``, ``ddpg``, ``ddpg-her``) live here too: one off-policy step
-loop with HER sampling. Hierarchies (``hac``) register themselves in :data:`ALGORITHMS`.
+loop with HER sampling. Hierarchies (``hac``, ...) are added to :data:`ALGORITHMS` from their modules'
+``ALGORITHM_SPECS`` the first time an algorithm is looked up.
 
 CRITICAL: ``truncated`` (time limit) never becomes ``terminated`` in the replay buffer: a learner
 must bootstrap through a time limit (the state was not terminal, the clock just ran out).
@@ -319,8 +320,11 @@ ALGORITHMS: dict[str, AlgoSpec] = {
 }
 
 
-def register(name: str, spec: AlgoSpec) -> None:
-    """Add an algorithm (hierarchies call this at import)."""
+def register(name: str, spec: AlgoSpec, replace: bool = False) -> None:
+    """Add an algorithm under ``name``; a name already taken raises unless ``replace=True``."""
+    if name in ALGORITHMS and ALGORITHMS[name] is not spec and not replace:
+        raise ValueError(f"algorithm {name!r} is already registered ({ALGORITHMS[name].doc or 'no doc'}); "
+                         "pass replace=True to replace it")
     ALGORITHMS[name] = spec
 
 
@@ -331,7 +335,7 @@ def _algo(name: str) -> AlgoSpec:
     return ALGORITHMS[name]
 
 
-#: modules that register algorithms when imported
+#: modules whose ``ALGORITHM_SPECS`` (name -> AlgoSpec) are registered on first use (importing them registers nothing)
 PLUGINS = ("hrl_edu.hac", "hrl_edu.curiosity", "hrl_edu.rchac", "hrl_edu.hsac")
 
 
@@ -340,10 +344,13 @@ def _load_plugins() -> None:
 
     for mod in PLUGINS:
         try:
-            importlib.import_module(mod)
+            module = importlib.import_module(mod)
         except ModuleNotFoundError as exc:
             if exc.name != mod:
                 raise
+            continue
+        for name, spec in module.ALGORITHM_SPECS.items():
+            register(name, spec)
 
 
 # -------------------------------------------------------------------------------------------------
@@ -446,19 +453,34 @@ def evaluate(agent, env: gym.Env, episodes: int, seed: int) -> dict[str, float]:
 # -------------------------------------------------------------------------------------------------
 
 
-def git_commit() -> str:
-    """The commit of the hrl-edu checkout (with ``-dirty`` when it has changes), or ``unknown``."""
-    root = Path(__file__).resolve().parent.parent
+def git_commit(root: str | Path | None = None) -> str:
+    """The commit of the hrl-edu checkout, or ``unknown``; ``-dirty+src.<hash>`` when it differs from that commit.
+
+    Dirty means a source file (``hrl_edu/``, ``benchmarks/`` but its ``results/``, ``tools/``, ``pyproject.toml``,
+    ``constraints.txt``) changed *or* is untracked: a run made with a new, uncommitted module is not clean, while
+    outputs (``data/``, run directories) never make it dirty. ``<hash>`` is the first
+    12 hex digits of the SHA-256 of every ``.py`` file of the package (path and bytes), so two runs with the same
+    dirty tree carry the same tag. ``root``: the checkout (default: the one this package was loaded from)."""
+    import hashlib
+
+    root = Path(__file__).resolve().parent.parent if root is None else Path(root)
     try:
         sha = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=10)
         if sha.returncode != 0:
             return "unknown"
-        dirty = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no"], cwd=root, capture_output=True, text=True, timeout=10
-        )
-        return sha.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
+        source = ["--", "hrl_edu", "benchmarks", "tools", "pyproject.toml", "constraints.txt", ":!benchmarks/results"]
+        tracked = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", *source], cwd=root,
+                                 capture_output=True, text=True, timeout=10)
+        untracked = subprocess.run(["git", "ls-files", "--others", "--exclude-standard", *source], cwd=root,
+                                   capture_output=True, text=True, timeout=10)
     except (OSError, subprocess.TimeoutExpired):
         return "unknown"
+    if not (tracked.stdout.strip() or untracked.stdout.strip()):
+        return sha.stdout.strip()
+    h = hashlib.sha256()
+    for f in sorted((root / "hrl_edu").rglob("*.py")):
+        h.update(str(f.relative_to(root)).encode() + b"\0" + f.read_bytes())
+    return f"{sha.stdout.strip()}-dirty+src.{h.hexdigest()[:12]}"
 
 
 def _atomic_torch_save(obj, path: Path) -> None:

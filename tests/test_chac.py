@@ -48,9 +48,9 @@ def test_hac_checkpoint_is_refused_by_chac(tmp_path):
 
     state = torch.load(tmp_path / "h" / "checkpoint.pt", weights_only=False)
     run = train.load_run(tmp_path / "h")
-    from hrl_edu import hac
+    from hrl_edu import curiosity
     from hrl_edu.curiosity import CuriosityConfig
 
-    chac = hac.CHAC(run.make_env(), run.sections["hac"], run.sections["ddpg"], CuriosityConfig(hidden=(16,)))
+    chac = curiosity.CHAC(run.make_env(), run.sections["hac"], run.sections["ddpg"], CuriosityConfig(hidden=(16,)))
     with pytest.raises(ValueError, match="no forward models"):
         chac.load_state_dict(state["agent"])

@@ -5,7 +5,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hrl_edu.curiosity import Curiosity, CuriosityConfig, RunningMinMax, mix, normalise, prediction_error
+from hrl_edu.curiosity import (
+    Curiosity,
+    CuriosityConfig,
+    RunningMinMax,
+    WindowRange,
+    mix,
+    normalise,
+    prediction_error,
+)
 
 
 def _batch(rng, n=128, obs=4, act=2):
@@ -19,7 +27,8 @@ def _batch(rng, n=128, obs=4, act=2):
 @given(st.integers(0, 2**31 - 1), st.floats(0.0, 1.0))
 def test_curiosity_reward_within_minus_one_and_zero(seed, eta):
     rng = np.random.default_rng(seed)
-    cur = Curiosity(4, 2, CuriosityConfig(eta=0.0, hidden=(16,)), capacity=200, seed=seed % 100)
+    cur = Curiosity(4, 2, CuriosityConfig(eta=0.0, hidden=(16,), normalisation="minmax"), capacity=200,
+                    seed=seed % 100)
     for _ in range(4):  # later batches fall outside the frozen min/max: still bounded
         b = _batch(rng)
         b["next_obs"] *= rng.uniform(0.1, 10)
@@ -92,3 +101,56 @@ def test_constant_signal_is_the_rescaling_without_surprise():
     assert cur.train_step(b) == 0.0
     assert all((p == q).all() for p, q in zip(before, cur.model.parameters(), strict=True))  # nothing learned
     assert info["curiosity_mean"] == -1.0
+
+
+def _shrinking_errors(normalisation):
+    """A forward model that learns: each batch's errors are 10x smaller than the last, spread the same way.
+    Returns the per-batch r_c of the last batch under ``normalisation`` (CHAC's frozen min/max or the window)."""
+    cur = Curiosity(4, 2, CuriosityConfig(hidden=(16,), normalisation=normalisation, window=100, window_trim=0.0),
+                    capacity=200)
+    base = np.linspace(1.0, 2.0, 100)
+    out = []
+    for k in range(6):
+        err = base * 10.0 ** -k
+        cur.minmax.update(err)
+        out.append(normalise(err, cur.minmax.lo, cur.minmax.hi))
+    return out[-1]
+
+
+def test_window_keeps_the_surprise_informative_where_chacs_range_freezes():
+    # CHAC's range froze on the untrained model's large errors: late errors all map to -1, a constant
+    late_chac = _shrinking_errors("minmax")
+    np.testing.assert_allclose(late_chac, -1.0, atol=1e-3)
+    # the window follows the model: the late batch spans the whole [-1, 0] and ranks its transitions
+    late_win = _shrinking_errors("window")
+    assert late_win.min() == -1.0 and late_win.max() == 0.0
+    assert np.all(np.diff(late_win) > 0)
+
+
+def test_window_range_holds_the_last_errors_only():
+    w = WindowRange(size=4, trim=0.0)
+    w.update(np.array([100.0, -100.0]))
+    w.update(np.array([1.0, 2.0, 3.0, 4.0]))  # the extremes leave the window
+    assert (w.lo, w.hi) == (1.0, 4.0)
+    w.update(np.array([5.0]))
+    assert (w.lo, w.hi) == (2.0, 5.0)
+    with pytest.raises(ValueError, match="window_trim"):
+        WindowRange(10, trim=0.5)
+
+
+def test_error_accepts_float64_batches():
+    cur = Curiosity(4, 2, CuriosityConfig(hidden=(16,)))
+    rng = np.random.default_rng(0)
+    b64 = {k: v.astype(np.float64) for k, v in _batch(rng).items()}
+    e64 = cur.error(b64["obs"], b64["action"], b64["next_obs"])
+    e32 = cur.error(*(b64[k].astype(np.float32) for k in ("obs", "action", "next_obs")))
+    np.testing.assert_allclose(e64, e32)
+    mixed, info = cur.reward(b64)
+    assert mixed.shape == (len(b64["reward"]),) and info["curiosity_p10"] <= info["curiosity_p90"]
+
+
+def test_a_checkpoint_of_the_other_normalisation_is_refused():
+    a = Curiosity(4, 2, CuriosityConfig(hidden=(16,), normalisation="minmax"))
+    b = Curiosity(4, 2, CuriosityConfig(hidden=(16,)))
+    with pytest.raises(ValueError, match="normalisation='minmax'"):
+        b.load_state_dict(a.state_dict())

@@ -91,9 +91,9 @@ def test_critic_ranking_anchors_the_highest_valued_states(monkeypatch):
     seen = {}
     real = agent.rep.update
 
-    def spy(states, eps, priorities, rank=None):
+    def spy(states, eps, priorities, rank=None, episode=None):
         seen["rank"], seen["states"] = rank, states
-        return real(states, eps, priorities, rank=rank)
+        return real(states, eps, priorities, rank=rank, episode=episode)
 
     monkeypatch.setattr(agent.rep, "update", spy)
     agent.update_representation()

@@ -146,6 +146,9 @@ class WindowRange:
 class CuriosityConfig:
     """Hyperparameters of CHAC's curiosity (one forward model per level)."""
 
+    #: what a saved config.json without these fields meant (runs made before the field existed): it loads as made
+    SAVED_BEFORE = {"normalisation": "minmax"}
+
     eta: float = 0.5
     """Weight of the extrinsic reward: r = eta r_e + (1 - eta) r_c (CHAC default 0.5)."""
     hidden: tuple[int, ...] = (256, 256, 256)

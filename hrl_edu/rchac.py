@@ -80,6 +80,9 @@ POTENTIALS = ("hess", "start_all")
 class HACRegConfig:
     """How HAC uses the learned representation (the representation itself: :class:`~hrl_edu.regularisation.RegularisationConfig`)."""
 
+    #: what a saved config.json without these fields meant (runs made before they existed): it loads as made
+    SAVED_BEFORE = {"novelty": "visits", "potential": "start_all"}
+
     relative_subgoals: bool = True
     """The top level proposes offsets Delta from phi(s) (HESS) instead of absolute latent points."""
     subgoal_bound: float = 1.0

@@ -210,6 +210,9 @@ def choose_subgoal(z_now, candidates, novelty, potential, radius: float = 20.0, 
 class RegularisationConfig:
     """Hyperparameters of the learned subgoal representation (HESS)."""
 
+    #: what a saved config.json without these fields meant (runs made before they existed): it loads as made
+    SAVED_BEFORE = {"stable_reduce": "sum", "stable_early_factor": 1.0, "stable_switch": 0}
+
     latent_dim: int = 2
     """Dimension of z = phi(s) (HESS: 2)."""
     hidden: tuple[int, ...] = (100,)

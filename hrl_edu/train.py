@@ -533,7 +533,9 @@ def _sections_from_json(spec: AlgoSpec, env, data: dict, preset: str | None) -> 
         if unknown:
             raise ValueError(f"config.json section {name!r} has unknown fields {sorted(unknown)}")
         kwargs = {k: tuple(v) if isinstance(getattr(cfg, k), tuple) and isinstance(v, list) else v for k, v in data[name].items()}
-        sections[name] = type(cfg)(**kwargs)
+        # a field the saved run predates takes the value that run had, not today's default (SAVED_BEFORE)
+        legacy = {k: v for k, v in getattr(type(cfg), "SAVED_BEFORE", {}).items() if k not in kwargs}
+        sections[name] = type(cfg)(**{**legacy, **kwargs})
     return sections
 
 

@@ -1,5 +1,7 @@
 """CHAC curiosity: bounded, exact when eta = 1, and its forward model learns."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -154,3 +156,13 @@ def test_a_checkpoint_of_the_other_normalisation_is_refused():
     b = Curiosity(4, 2, CuriosityConfig(hidden=(16,)))
     with pytest.raises(ValueError, match="normalisation='minmax'"):
         b.load_state_dict(a.state_dict())
+
+
+def test_a_run_saved_before_the_window_normalisation_loads_as_it_was_made():
+    """A config.json without ``normalisation`` (made when CHAC's min/max was the only one) loads with min/max."""
+    from hrl_edu import train
+
+    run = train.load_run(Path(__file__).resolve().parents[1] / "data" / "rchac" / "runs" / "Point_rchac_s0")
+    assert run.sections["curiosity"].normalisation == "minmax"
+    assert run.sections["regularisation"].stable_reduce == "sum"
+    assert run.sections["hac_reg"].novelty == "visits"

@@ -82,6 +82,10 @@ class TrainConfig:
             check_positive(name, getattr(self, name), what)
 
 
+class InconsistentResume(ValueError):
+    """resume.pt and checkpoint.pt of a run directory are at different env steps (stopped between two saves)."""
+
+
 def check_positive(name: str, value, what: str) -> None:
     """ValueError naming ``name``, its value and what is allowed unless ``value`` is an int >= 1."""
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
@@ -368,9 +372,12 @@ def _parse_value(text: str, default, hint):
         elem = default[0] if isinstance(default, tuple) and default else (0 if "int" in hint_s else 0.0)
         kind = "int" if isinstance(elem, int) else type(elem).__name__
         try:
-            return tuple(_to_int(p) if isinstance(elem, int) else type(elem)(p) for p in parts)
+            values = tuple(_to_int(p) if isinstance(elem, int) else type(elem)(p) for p in parts)
         except ValueError:
             raise ValueError(f"expected comma-separated {kind} values (the field is a tuple of {kind}), got {text!r}") from None
+        if any(isinstance(v, float) and not np.isfinite(v) for v in values):
+            raise ValueError(f"expected comma-separated finite {kind} values, got {text!r}")
+        return values
     if isinstance(default, int) or hint_s in ("int", "<class 'int'>") or hint_s.replace(" ", "") in (
         "int|None", "typing.Optional[int]", "Optional[int]"
     ):
@@ -380,9 +387,12 @@ def _parse_value(text: str, default, hint):
             raise ValueError(f"expected an integer (the field is an int), got {text!r}") from None
     if isinstance(default, float) or "float" in hint_s:
         try:
-            return float(text)
+            value = float(text)
         except ValueError:
             raise ValueError(f"expected a number (the field is a float), got {text!r}") from None
+        if not np.isfinite(value):  # nan or inf would train on NaN weights without an error
+            raise ValueError(f"expected a finite number (the field is a float), got {text!r}")
+        return value
     return text
 
 
@@ -479,9 +489,9 @@ def _write_metrics(path: Path, rows: list[dict]) -> None:
     os.replace(tmp, path)
 
 
-def _number(text: str | None):
-    if text in ("", None):
-        return float("nan")
+def _number(text: str):
+    if text == "":
+        return float("nan")  # a column that row has no value for (e.g. a loss before the first update)
     try:
         return int(text)
     except ValueError:
@@ -489,12 +499,36 @@ def _number(text: str | None):
 
 
 def read_metrics(run_dir: str | Path) -> list[dict[str, float]]:
-    """The rows of a run's metrics.csv as dicts of numbers (ints stay ints; empty cells become NaN)."""
+    """The rows of a run's metrics.csv as dicts of numbers (ints stay ints; empty cells become NaN).
+
+    A row with fewer or more cells than the header (a truncated or garbled file) or a cell that is not a
+    number raises ValueError naming the file, the line and the column: nothing is silently read as NaN.
+    """
     path = Path(run_dir) / "metrics.csv"
     if not path.exists():
         raise FileNotFoundError(f"{path} does not exist: not a run directory, or no evaluation yet")
-    with path.open() as fh:
-        return [{k: _number(v) for k, v in row.items()} for row in csv.DictReader(fh)]
+    rows = []
+    try:
+        with path.open(newline="") as fh:
+            reader = csv.DictReader(fh)
+            for row in reader:
+                line = reader.line_num
+                if None in row or None in row.values():
+                    n = len([v for k, v in row.items() if k is not None and v is not None]) + len(row.get(None) or [])
+                    raise ValueError(f"{path}, line {line}: {n} cells, the header has {len(reader.fieldnames)} "
+                                     "(a truncated or corrupt row)")
+                parsed = {}
+                for k, v in row.items():
+                    try:
+                        parsed[k] = _number(v)
+                    except ValueError:
+                        raise ValueError(f"{path}, line {line}, column {k!r}: {v!r} is not a number") from None
+                rows.append(parsed)
+    except (UnicodeDecodeError, csv.Error) as exc:
+        raise ValueError(f"{path} is not a readable metrics file ({type(exc).__name__}: {exc})") from None
+    if rows and "env_steps" not in rows[0]:
+        raise ValueError(f"{path} has no env_steps column (columns: {list(rows[0])}): not a metrics.csv of hrl-edu")
+    return rows
 
 
 def _sections_to_json(sections: dict) -> dict:
@@ -513,6 +547,36 @@ def _sections_from_json(spec: AlgoSpec, env, data: dict, preset: str | None) -> 
         kwargs = {k: tuple(v) if isinstance(getattr(cfg, k), tuple) and isinstance(v, list) else v for k, v in data[name].items()}
         sections[name] = type(cfg)(**kwargs)
     return sections
+
+
+def _read_config(run_dir: Path) -> tuple[dict, TrainConfig]:
+    """config.json of a run directory and its TrainConfig; ValueError naming the file when it is corrupt."""
+    cfg_path = run_dir / "config.json"
+    try:
+        data = json.loads(cfg_path.read_text())
+        train_cfg = TrainConfig(**data["train"])
+        if not isinstance(data["sections"], dict):
+            raise TypeError(f"'sections' is a {type(data['sections']).__name__}, not a mapping")
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{cfg_path} is not valid JSON ({exc}): the file is corrupt") from None
+    except KeyError as exc:
+        raise ValueError(f"{cfg_path} is not a valid hrl-edu config: it has no field {exc}") from None
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{cfg_path} is not a valid hrl-edu config: {exc}") from None
+    return data, train_cfg
+
+
+def _load_torch(path: Path, fields: tuple[str, ...]) -> dict:
+    """``torch.load`` of checkpoint.pt / resume.pt; ValueError naming the file when it cannot be read."""
+    try:
+        state = torch.load(path, map_location="cpu", weights_only=False)
+    except Exception as exc:  # noqa: BLE001  (pickle, zip and EOF errors all mean a damaged file)
+        raise ValueError(f"{path} could not be loaded ({type(exc).__name__}: {exc}): the file is corrupt or "
+                         "truncated") from None
+    missing = [f for f in fields if not isinstance(state, dict) or f not in state]
+    if missing:
+        raise ValueError(f"{path} has no {', '.join(missing)}: not a {path.name} written by hrl-edu")
+    return state
 
 
 @dataclass
@@ -542,17 +606,13 @@ def load_run(run_dir: str | Path) -> Run:
             f"{run_dir} has no checkpoint.pt: the run stopped before its first evaluation (checkpoints are "
             "written at each evaluation); train longer or lower eval_every"
         )
-    try:
-        data = json.loads(cfg_path.read_text())
-        train_cfg = TrainConfig(**data["train"])
-    except (json.JSONDecodeError, KeyError, TypeError) as exc:
-        raise ValueError(f"{cfg_path} is not a valid hrl-edu config: {exc}") from exc
+    data, train_cfg = _read_config(run_dir)
     spec = _algo(train_cfg.algo)
     env = make_env(train_cfg.env_id, **data.get("env_kwargs", {}))
     sections = _sections_from_json(spec, env, data["sections"], data.get("preset"))
     agent = spec.build(env, sections, train_cfg.seed)
+    state = _load_torch(ckpt_path, ("agent",))
     try:
-        state = torch.load(ckpt_path, map_location="cpu", weights_only=False)
         agent.load_state_dict(state["agent"])
     except Exception as exc:
         raise ValueError(f"{ckpt_path} could not be loaded ({type(exc).__name__}: {exc})") from exc
@@ -600,8 +660,9 @@ def train(
     if resume:
         if not warm and not (out / "resume.pt").exists():
             raise FileNotFoundError(f"--resume: {out} has no resume.pt to continue from")
-        data = json.loads((out / "config.json").read_text())
-        train_cfg = TrainConfig(**data["train"])
+        if not (out / "config.json").exists():
+            raise FileNotFoundError(f"--resume: {out} has no config.json to continue from")
+        data, train_cfg = _read_config(out)
         if train_cfg.algo != algo:
             raise ValueError(f"--resume: {out} was trained with {train_cfg.algo!r}, not {algo!r}")
         env_kwargs = data.get("env_kwargs", {})
@@ -637,7 +698,7 @@ def train(
     next_eval = train_cfg.eval_every
     first_seed: int | None = train_cfg.seed
     if warm:
-        ckpt = torch.load(out / "checkpoint.pt", map_location="cpu", weights_only=False)
+        ckpt = _load_torch(out / "checkpoint.pt", ("agent", "env_steps"))
         agent.load_state_dict(ckpt["agent"])
         env_steps = int(ckpt["env_steps"])
         rows = [r for r in _read_rows(out) if r["env_steps"] <= env_steps]
@@ -655,8 +716,15 @@ def train(
             {"env_steps": env_steps, "commit": git_commit(), "note": "replay buffers started empty"})
         (out / "config.json").write_text(json.dumps(data, indent=2))
     elif resume:
-        ckpt = torch.load(out / "checkpoint.pt", map_location="cpu", weights_only=False)
-        res = torch.load(out / "resume.pt", map_location="cpu", weights_only=False)
+        ckpt = _load_torch(out / "checkpoint.pt", ("agent", "env_steps"))
+        res = _load_torch(out / "resume.pt", ("agent", "env_steps", "episodes", "next_eval", "wall_s", "env_rng"))
+        if int(ckpt["env_steps"]) != int(res["env_steps"]):
+            # checkpoint.pt and resume.pt are saved one after the other: a kill in between leaves them apart
+            raise InconsistentResume(
+                f"--resume: {out}/checkpoint.pt is at {int(ckpt['env_steps'])} env steps but resume.pt at "
+                f"{int(res['env_steps'])}: the run was stopped between the two saves of an evaluation, so it "
+                "cannot continue exactly. Continue from checkpoint.pt with empty replay buffers "
+                "(train(..., resume=\"warm\"), what `hrl-edu sweep` does) or train it again")
         agent.load_state_dict(ckpt["agent"])
         agent.load_resume_state(res["agent"])
         env_steps, episodes, next_eval, wall_before = res["env_steps"], res["episodes"], res["next_eval"], res["wall_s"]

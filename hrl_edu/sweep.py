@@ -465,7 +465,12 @@ def _main_hidden():
 
 
 class LocalBackend:
-    """A pool of spawned processes (spawn: no forked torch or GL state)."""
+    """One single-process pool per worker slot (spawn: no forked torch or GL state).
+
+    A run whose process dies (killed, out of memory, ``os._exit``) breaks only its own pool: that run is recorded
+    as failed and the slot gets a new process, while the runs in the other slots go on. (One shared pool would
+    fail every run in flight when one process dies.)
+    """
 
     def __init__(self, workers: int):
         import concurrent.futures as cf
@@ -475,36 +480,46 @@ class LocalBackend:
         self._cf, self._broken = cf, BrokenProcessPool
         self.workers = workers
         self._ctx = multiprocessing.get_context("spawn")
-        self._pool = cf.ProcessPoolExecutor(workers, mp_context=self._ctx, initializer=_worker_init)
-        self._pending: set = set()
+        self._pools: list = [None] * workers
+        self._slot: dict = {}  # future -> index of its pool
+
+    def _new_pool(self):
+        return self._cf.ProcessPoolExecutor(1, mp_context=self._ctx, initializer=_worker_init)
 
     def submit(self, job: dict):
-        if self._pool is None:  # a worker died and broke the pool: start a new one
-            self._pool = self._cf.ProcessPoolExecutor(self.workers, mp_context=self._ctx, initializer=_worker_init)
-        with _main_hidden():  # submit spawns the worker processes
-            fut = self._pool.submit(run_job, job)
-        self._pending.add(fut)
+        busy = set(self._slot.values())
+        free = [i for i in range(self.workers) if i not in busy]
+        if not free:
+            raise RuntimeError(f"all {self.workers} workers are busy: wait() for a result before submitting")
+        i = free[0]
+        if self._pools[i] is None:  # first use, or its process died and broke it
+            self._pools[i] = self._new_pool()
+        with _main_hidden():  # submit spawns the worker process
+            fut = self._pools[i].submit(run_job, job)
+        self._slot[fut] = i
         return fut
 
     def wait(self, timeout: float = 1.0) -> list:
-        done, _ = self._cf.wait(self._pending, timeout=timeout, return_when=self._cf.FIRST_COMPLETED)
+        if not self._slot:
+            return []
+        done, _ = self._cf.wait(list(self._slot), timeout=timeout, return_when=self._cf.FIRST_COMPLETED)
         out = []
         for fut in done:
-            self._pending.discard(fut)
+            i = self._slot.pop(fut)
             try:
                 out.append((fut, fut.result()))
             except self._broken as exc:
-                if self._pool is not None:
-                    self._pool.shutdown(wait=False, cancel_futures=True)
-                    self._pool = None
+                self._pools[i].shutdown(wait=False, cancel_futures=True)
+                self._pools[i] = None
                 out.append((fut, _crashed(f"the worker process died ({exc}); killed, or out of memory?")))
             except Exception as exc:  # noqa: BLE001
                 out.append((fut, _crashed(f"{type(exc).__name__}: {exc}")))
         return out
 
     def close(self, cancel: bool = False) -> None:
-        if self._pool is not None:
-            self._pool.shutdown(wait=not cancel, cancel_futures=cancel)
+        for pool in self._pools:
+            if pool is not None:
+                pool.shutdown(wait=not cancel, cancel_futures=cancel)
 
 
 class RayBackend:

@@ -2,6 +2,8 @@ import os
 
 # Tests run at the smoke budget unless told otherwise.
 os.environ.setdefault("HRL_EDU_BUDGET", "smoke")
+# TensorBoard event files only where a test asks for them (tests/test_train.py): they cost an import per process
+os.environ.setdefault("HRL_EDU_TENSORBOARD", "0")
 import torch
 
 torch.set_num_threads(1)  # small nets: one thread is faster and steadier on 2 shared cores

@@ -13,7 +13,13 @@ from hrl_edu.shaping import negative_distance, ng_shaping, paper_shaping, shaped
 def test_softmax_is_a_distribution_and_exact(d, tau):
     p = softmax(-np.array(d), tau)
     assert np.isclose(p.sum(), 1.0) and (p >= 0).all()
-    want = np.exp(-np.array(d) / tau) / np.exp(-np.array(d) / tau).sum() if max(np.abs(d)) / tau < 300 else p
+    # the reference, in exact rational arithmetic on exp of the shifted scores (no overflow at any tau)
+    from fractions import Fraction
+    from math import exp
+
+    z = [exp((min(d) - x) / tau) for x in d]  # in (0, 1]: never overflows; underflow to 0 is the exact limit
+    total = sum(Fraction(v) for v in z)
+    want = np.array([float(Fraction(v) / total) for v in z])
     np.testing.assert_allclose(p, want, rtol=1e-9, atol=1e-12)
 
 

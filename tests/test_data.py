@@ -4,13 +4,12 @@ import json
 from pathlib import Path
 
 import pytest
+import torch
 
 from hrl_edu import train
 
 DATA = Path(__file__).resolve().parent.parent / "data"
 MANIFEST = json.loads((DATA / "manifest.json").read_text())["entries"] if (DATA / "manifest.json").exists() else []
-#: re-evaluated greedy success may differ from the manifest by at most this (float noise across machines)
-TOLERANCE = 0.1
 FIELDS = {"name", "algorithm", "env", "preset", "seeds", "env_steps", "final_greedy_success", "runs", "commands",
           "commit", "date"}
 
@@ -28,12 +27,51 @@ def test_data_is_small():
     assert not list(DATA.rglob("resume.pt")), "resume.pt (replay buffers) must not be shipped in data/"
 
 
+def _tensors(state, prefix=""):
+    if isinstance(state, torch.Tensor):
+        yield prefix, state
+    elif isinstance(state, dict):
+        for k, v in state.items():
+            yield from _tensors(v, f"{prefix}/{k}")
+    elif isinstance(state, (list, tuple)):
+        for i, v in enumerate(state):
+            yield from _tensors(v, f"{prefix}/{i}")
+
+
 @pytest.mark.parametrize("entry", MANIFEST, ids=lambda e: e["name"])
-def test_checkpoints_reproduce_their_success(entry):
+def test_checkpoints_reproduce_their_evaluation(entry):
+    """Greedy evaluation is deterministic on CPU: a shipped checkpoint re-evaluated on its run's evaluation set gives
+    the success the manifest states and the mean return its metrics.csv logged, and it is not the agent its seed
+    builds untrained (an unloaded checkpoint would score the same on a task it fails, so that is checked too)."""
     for seed, rel in zip(entry["seeds"], entry["runs"], strict=True):
         run = train.load_run(DATA / rel)
         env = run.make_env()
-        got = train.evaluate(run.agent, env, run.train_cfg.eval_episodes, run.train_cfg.eval_seed)["eval_success_rate"]
-        env.close()
+        got = train.evaluate(run.agent, env, run.train_cfg.eval_episodes, run.train_cfg.eval_seed)
+        last = train.read_metrics(DATA / rel)[-1]
         want = entry["final_greedy_success"][str(seed)]
-        assert abs(got - want) <= TOLERANCE, f"{rel}: re-evaluated success {got:.2f}, manifest says {want:.2f}"
+        assert got["eval_success_rate"] == want, f"{rel}: re-evaluated success {got['eval_success_rate']}, manifest {want}"
+        assert got["eval_return"] == pytest.approx(last["eval_return"], rel=1e-9, abs=1e-9), (
+            f"{rel}: re-evaluated mean return {got['eval_return']}, metrics.csv logged {last['eval_return']}")
+        fresh = train._algo(run.train_cfg.algo).build(env, run.sections, run.train_cfg.seed)
+        loaded, untrained = dict(_tensors(run.agent.state_dict())), dict(_tensors(fresh.state_dict()))
+        assert any(not torch.equal(loaded[k], untrained[k]) for k in loaded.keys() & untrained.keys()), rel
+        env.close()
+
+
+def test_shipped_runs_show_her_is_what_makes_sac_learn_point_reach():
+    """The claim tests/test_learning.py leaves to the shipped runs: on the same 20 evaluation goals, SAC + HER ends at
+    >= 0.9 success in every seed and SAC without HER at most 0.05 above doing nothing (stated baselines below)."""
+    from hrl_edu import baselines
+
+    entries = {e["name"]: e for e in MANIFEST}
+    her, flat = entries["sac-her_PointReach"], entries["sac_PointReach"]
+    assert her["seeds"] == flat["seeds"] and her["env_steps"] == flat["env_steps"]
+    cfg = train.load_run(DATA / her["runs"][0]).train_cfg
+    env = train.make_env(cfg.env_id)
+    base = baselines.scores(env, cfg.eval_episodes, cfg.eval_seed)
+    env.close()
+    nothing, rand = base["do_nothing"]["eval_success_rate"], base["random"]["eval_success_rate"]
+    print(f"do nothing {nothing:.2f}, random {rand:.2f}; SAC+HER {her['final_greedy_success']}, "
+          f"SAC {flat['final_greedy_success']}")
+    assert min(her["final_greedy_success"].values()) >= max(nothing, rand) + 0.5
+    assert max(flat["final_greedy_success"].values()) <= nothing + 0.05

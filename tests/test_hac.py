@@ -521,8 +521,12 @@ def test_cli_train_writes_per_level_metrics(tmp_path):
         assert col in rows[-1] and not math.isnan(rows[-1][col]), col
     run = train_mod.load_run(out)
     assert isinstance(run.agent, HAC) and run.sections["hac"].levels == 2
-    train_mod.train("hac", "PointFourRooms-v0", steps=1500, out=out, resume=True, progress=False)
-    assert train_mod.read_metrics(out)[-1]["env_steps"] >= 1500
+    # `--resume` from the CLI: a run stopped at 500 steps and resumed writes the uninterrupted run's rows
+    part = tmp_path / "part"
+    assert cli.main([*argv[:argv.index("--steps")], "--steps", "500", "--out", str(part), "--quiet", *argv[argv.index("--set"):]]) == 0
+    assert cli.main(["train", "hac", "PointFourRooms-v0", "--steps", "1000", "--out", str(part), "--resume", "--quiet"]) == 0
+    strip = lambda rows: [{k: v for k, v in r.items() if k != "wall_s"} for r in rows]  # noqa: E731
+    assert str(strip(train_mod.read_metrics(part))) == str(strip(rows))  # str: NaN cells compare equal
 
 
 # ------------------------------------------------------------------------------------ learning check

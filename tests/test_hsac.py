@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import torch
 
-from hrl_edu import hsac, shaping, train
+from hrl_edu import baselines, hsac, shaping, train
 from hrl_edu.curriculum import CurriculumConfig
 from hrl_edu.hsac import HSAC, HSACConfig, SubGoal
 from hrl_edu.sac import DiscreteSACConfig, SACConfig
@@ -191,31 +191,61 @@ def test_checkpoint_round_trip_gives_identical_greedy_actions(env, tmp_path):
     assert a.run_episode(env, train=False, seed=9)["return"] == b.run_episode(env, train=False, seed=9)["return"]
 
 
-def test_train_and_load_run(tmp_path):
-    out = train.train("hsac", REACH, steps=150, seed=0, out=tmp_path / "r", progress=False,
-                      overrides={"learning_starts": "50", "eval_every": "100", "eval_episodes": "2",
-                                 "batch_size": "32", "meta_batch_size": "8", "buffer_size": "2000"})
+def _tensors(obj, prefix=""):
+    """Every tensor and array of a nested state dict, by path, as numpy."""
+    if isinstance(obj, (torch.Tensor, np.ndarray)):
+        yield prefix, np.asarray(obj.detach() if isinstance(obj, torch.Tensor) else obj)
+    elif isinstance(obj, dict):
+        for k, v in obj.items():
+            yield from _tensors(v, f"{prefix}/{k}")
+    elif isinstance(obj, (list, tuple)):
+        for i, v in enumerate(obj):
+            yield from _tensors(v, f"{prefix}/{i}")
+
+
+def test_train_load_run_and_resume_exactly(tmp_path):
+    sets = {"learning_starts": "50", "eval_every": "100", "eval_episodes": "2", "batch_size": "32",
+            "meta_batch_size": "8", "buffer_size": "2000"}
+    out = train.train("hsac", REACH, steps=100, seed=0, out=tmp_path / "r", progress=False, overrides=sets)
     run = train.load_run(out)
     assert isinstance(run.agent, HSAC) and not run.agent.config.curriculum
-    rows = train.read_metrics(out)
-    assert rows[-1]["env_steps"] == 150 and "use_reach" in rows[-1]
-    # resume continues from resume.pt
+    saved = dict(_tensors(torch.load(out / "checkpoint.pt", weights_only=False)["agent"]))
+    fresh = HSAC(run.make_env(), run.sections["hsac"], run.sections["sac"], run.sections["meta"],
+                 run.sections["curriculum"], seed=0)
+    loaded, untrained = dict(_tensors(run.agent.state_dict())), dict(_tensors(fresh.state_dict()))
+    assert loaded.keys() == saved.keys() and all(np.array_equal(loaded[k], saved[k]) for k in saved)
+    assert not all(np.array_equal(untrained[k], saved[k]) for k in saved.keys() & untrained.keys())
+    # resume continues from resume.pt exactly: the rows and weights of a run that never stopped
     train.train("hsac", REACH, steps=200, out=out, resume=True, progress=False)
-    assert train.read_metrics(out)[-1]["env_steps"] == 200
+    straight = train.train("hsac", REACH, steps=200, seed=0, out=tmp_path / "s", progress=False, overrides=sets)
+    strip = lambda rows: [{k: v for k, v in r.items() if k != "wall_s"} for r in rows]  # noqa: E731
+    resumed = train.read_metrics(out)
+    assert [r["env_steps"] for r in resumed] == [100, 200] and "use_reach" in resumed[-1]
+    assert strip(resumed) == strip(train.read_metrics(straight))
+    a = torch.load(out / "checkpoint.pt", weights_only=False)["agent"]["subs"][0]["actor"]
+    b = torch.load(straight / "checkpoint.pt", weights_only=False)["agent"]["subs"][0]["actor"]
+    assert all(torch.equal(a[k], b[k]) for k in a)
 
 
 @pytest.mark.slow
 def test_hsac_dcl_improves_on_arm_reach(tmp_path):
-    """Seeded end-to-end: 10 000 steps of hsac-dcl (paper curriculum, Ng shaping) on ArmReach (~75-100 s here).
+    """Seeded end-to-end: 10 000 steps of hsac-dcl (paper curriculum, Ng shaping) on ArmReach, evaluated at 5 000 and
+    10 000 steps only (the curve every 1 000 steps, over 3 seeds, is data/hsac_dcl/runs/dcl-paper-ng_ArmReach7DoF_s*).
 
-    Stated result (seed 0, the configuration of data/hsac_dcl/runs/dcl-paper-ng_ArmReach7DoF_s0): success 0.2 at the first
-    evaluation (an untrained arm that barely moves), peak 0.65 at 9000 steps, mean return of the last three
-    evaluations about -28 against -40 at the start. Asserted with margin.
+    The evaluation set (20 goals, seeds 10000-10019) is easier than it looks: doing nothing already solves 4 goals
+    (0.20, return about -40), since some goals lie within the threshold at reset. Stated result (seed 0): success 0.40,
+    return -30.45 at 10 000 steps. Asserted: success at least 0.15 above doing nothing and above random actions, and
+    the return 5 above doing nothing's.
     """
     out = train.train("hsac-dcl", REACH, steps=10_000, seed=0, out=tmp_path / "r", progress=False,
-                      overrides={"eval_every": "1000", "eval_episodes": "20"})
-    rows = train.read_metrics(out)
-    succ = [r["eval_success_rate"] for r in rows]
-    late = np.mean([r["eval_return"] for r in rows[-3:]])
-    assert max(succ[-4:]) >= 0.4, succ
-    assert late > rows[0]["eval_return"] + 5, (late, rows[0]["eval_return"])
+                      overrides={"eval_every": "5000", "eval_episodes": "20"})
+    last = train.read_metrics(out)[-1]
+    env = train.make_env(REACH)
+    base = baselines.scores(env, 20, 10_000)
+    env.close()
+    print(f"hsac-dcl at {last['env_steps']} steps: success {last['eval_success_rate']:.2f}, return "
+          f"{last['eval_return']:.2f}; baselines {base}")
+    assert last["env_steps"] == 10_000
+    for name, b in base.items():
+        assert last["eval_success_rate"] >= b["eval_success_rate"] + 0.15, (name, last, b)
+    assert last["eval_return"] > base["do_nothing"]["eval_return"] + 5, (last, base)

@@ -1,5 +1,7 @@
 """HESS pieces: slowness loss, stability term, selection, prioritisation, novelty, interval."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 import torch
@@ -83,10 +85,20 @@ def test_update_interval_and_the_representation_learns():
     first = rep.update(states, ep_ids)
     assert np.mean(first["slowness_loss"][-20:]) < np.mean(first["slowness_loss"][:20])
     z_before = rep(states)
+    # the geometry the stability term claims: anchored states drift less from phi_old with it than without.
+    # Two copies of phi after round one; round two differs only in lambda (the same triplets and anchors are drawn).
+    free = Representation(obs_dim=2, config=dataclasses.replace(cfg, stable_coeff=0.0), seed=0)
+    free.load_state_dict(rep.state_dict())
+    rep.config = dataclasses.replace(cfg, stable_coeff=1.0)
     second = rep.update(states, ep_ids, first["priorities"])
+    unanchored = free.update(states, ep_ids, first["priorities"])
     assert second["stability_loss"], "the second round must regularise towards phi_old"
-    drift = np.abs(rep(states) - z_before).mean()
-    assert np.isfinite(drift)
+    anchors = second["stable"]
+    np.testing.assert_array_equal(anchors, unanchored["stable"])
+    drift = np.linalg.norm(rep(states[anchors]) - z_before[anchors], axis=1).mean()
+    drift_free = np.linalg.norm(free(states[anchors]) - z_before[anchors], axis=1).mean()
+    print(f"anchored states' drift: {drift:.4f} with the stability term, {drift_free:.4f} without")
+    assert drift < 0.7 * drift_free, (drift, drift_free)
 
 
 def test_bad_config():

@@ -191,3 +191,37 @@ def test_doctor_reports_a_working_backend():
     res = subprocess.run([sys.executable, "-m", "hrl_edu.cli", "doctor"], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stdout + res.stderr
     assert "GL backend" in res.stdout and "frames/s" in res.stdout and res.stdout.strip().endswith("OK")
+
+
+@pytest.mark.skipif(not render.osmesa_available(),
+                    reason="libosmesa6 (the OSMesa library) is not installed: no fallback to check")
+def test_egl_failing_makes_the_probe_choose_osmesa_and_frames_render(tmp_path):
+    # render.py alone, its EGL probe made to fail (a machine without libEGL); OSMesa's probe is the real one
+    snippet = textwrap.dedent(
+        f"""
+        import importlib.util, os, sys
+        import numpy as np
+        spec = importlib.util.spec_from_file_location("r", {str(ROOT / "render.py")!r})
+        r = importlib.util.module_from_spec(spec); sys.modules["r"] = r; spec.loader.exec_module(r)
+        real = r._probe
+        r._probe = lambda name: "simulated: libEGL.so.1 missing" if name == "egl" else real(name)
+        choice = r.ensure_gl_backend(strict=True)
+        print("CHOSE", choice.backend, choice.source, os.environ["MUJOCO_GL"], os.environ["PYOPENGL_PLATFORM"])
+        print("FAILED", choice.failures)
+        import gymnasium as gym, hrl_edu
+        from hrl_edu import render
+        env = gym.make("hrl_edu/PointFourRooms-v0", render_mode="rgb_array"); env.reset(seed=3)
+        frame = env.render()
+        print("RENDERED", render.backend_choice().backend, frame.shape, int(frame.std() > 10))
+        np.save(sys.argv[1], frame)
+        """
+    )
+    res = _run(snippet, {}, str(tmp_path / "f.npy"))
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert "CHOSE osmesa probe osmesa osmesa" in res.stdout, res.stdout
+    assert "'egl': 'simulated: libEGL.so.1 missing'" in res.stdout
+    assert "RENDERED osmesa (240, 320, 3) 1" in res.stdout, res.stdout
+    # the same scene as EGL draws it (the default backend here), to rendering precision
+    egl = _run(_RENDER_SNIPPET, {"MUJOCO_GL": "egl"}, str(tmp_path / "egl.npy"))
+    if egl.returncode == 0:
+        assert np.abs(np.load(tmp_path / "f.npy").astype(int) - np.load(tmp_path / "egl.npy").astype(int)).mean() < 2.0

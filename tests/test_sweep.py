@@ -415,3 +415,70 @@ def test_cli_report(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "sac-her PointReach-v0" in text and "report.csv" in text
     assert cli.main(["report", str(tmp_path / "empty_nope")]) == 2
+
+
+# -------------------------------------------------------------------------------------------------
+# A run whose process dies
+# -------------------------------------------------------------------------------------------------
+
+#: a PointReach whose reset with seed 1 kills its process (what an out-of-memory kill looks like to the sweep);
+#: installed as sitecustomize so that every worker process, spawned or Ray's, registers it at start-up
+_CRASH_MODULE = '''
+import os
+
+import gymnasium
+
+
+def _make(**kwargs):
+    from hrl_edu.envs.point import PointReachEnv
+
+    class DiesOnSeedOne(PointReachEnv):
+        def reset(self, *, seed=None, options=None):
+            if seed == 1:
+                os._exit(3)
+            return super().reset(seed=seed, options=options)
+
+    return DiesOnSeedOne(**kwargs)
+
+
+gymnasium.register("crashtest/DiesOnSeedOne-v0", entry_point=_make, max_episode_steps=50)
+'''
+
+
+@pytest.fixture
+def dying_env(tmp_path, monkeypatch):
+    site = tmp_path / "site"
+    site.mkdir()
+    (site / "sitecustomize.py").write_text(_CRASH_MODULE)
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(site), *filter(None, [os.environ.get("PYTHONPATH")])]))
+    sys.path.insert(0, str(site))
+    import gymnasium
+
+    if "crashtest/DiesOnSeedOne-v0" not in gymnasium.registry:
+        exec(_CRASH_MODULE, {})  # the sweep's own process checks the spec with the env
+    yield {**{k: v for k, v in SPEC.items() if k != "configs"}, "name": "dies", "env": "crashtest/DiesOnSeedOne-v0",
+           "steps": 100, "seeds": [0, 1, 2]}
+    sys.path.remove(str(site))
+
+
+def _check_death_recorded(manifest, out, how):
+    runs = _runs(manifest)
+    assert runs["default_s1"]["status"] == "failed", runs["default_s1"]
+    assert how in runs["default_s1"]["error"], runs["default_s1"]["error"]
+    for name in ("default_s0", "default_s2"):  # the others finish, in the same sweep
+        assert runs[name]["status"] == "done", runs[name]
+        assert [int(r["env_steps"]) for r in _metrics_without_wall(out / name)] == [100]
+    assert json.loads((out / "manifest.json").read_text())["runs"] == manifest["runs"]
+
+
+def test_local_worker_that_dies_is_recorded_and_the_others_finish(dying_env, tmp_path):
+    out = tmp_path / "local_dies"
+    manifest = sweep.run_sweep(dying_env, out, backend="local", workers=2, progress=False)
+    _check_death_recorded(manifest, out, "the worker process died")
+
+
+def test_ray_worker_that_dies_is_recorded_and_the_others_finish(dying_env, tmp_path):
+    pytest.importorskip("ray", reason='the ray backend needs `pip install "ray[default]"`')
+    out = tmp_path / "ray_dies"
+    manifest = sweep.run_sweep(dying_env, out, backend="ray", workers=2, progress=False)
+    _check_death_recorded(manifest, out, "Ray task failed")

@@ -62,20 +62,41 @@ def test_resume_continues_exactly(tmp_path):
     assert _without_wall(resumed) == _without_wall(full)
 
 
-def test_load_run_from_directory_alone_gives_identical_actions(tmp_path):
+def test_load_run_from_directory_alone_is_the_trained_agent(tmp_path):
     out = _run(tmp_path)
-    run1, run2 = train.load_run(out), train.load_run(out)
-    env = run1.make_env()
+    run = train.load_run(out)
+    env = run.make_env()
+    # greedy evaluation is deterministic: the loaded agent replays the live agent's last evaluation exactly
+    got = train.evaluate(run.agent, env, run.train_cfg.eval_episodes, run.train_cfg.eval_seed)
+    last = train.read_metrics(out)[-1]
+    assert (got["eval_return"], got["eval_success_rate"]) == (last["eval_return"], last["eval_success_rate"])
+    # ... and it is not the untrained agent the same seed builds (what a loader that loads nothing returns)
+    fresh = train._algo("sac-her").build(env, run.sections, run.train_cfg.seed)
     obs, _ = env.reset(seed=0)
-    np.testing.assert_array_equal(run1.agent.act(obs), run2.agent.act(obs))
+    assert not np.array_equal(run.agent.act(obs), fresh.act(obs))
     res = train.evaluate_run(out, episodes=2)
     assert 0.0 <= res["eval_success_rate"] <= 1.0
 
 
-def test_eval_writes_a_video(tmp_path):
+def test_cli_eval_writes_a_video_of_the_greedy_episode(tmp_path):
+    import mediapy
+
     out = _run(tmp_path)
-    res = train.evaluate_run(out, episodes=1, video=tmp_path / "v.mp4")
-    assert (tmp_path / "v.mp4").stat().st_size > 1000 and res["video"].endswith("v.mp4")
+    path = tmp_path / "v.mp4"
+    res = subprocess.run([sys.executable, "-m", "hrl_edu.cli", "eval", str(out), "--episodes", "1", "--seed", "7",
+                          "--video", str(path)], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0 and f"video={path}" in res.stdout, res.stderr[-2000:]
+    run = train.load_run(out)
+    env = run.make_env(render_mode="rgb_array")
+    steps = run.agent.run_episode(env, train=False, seed=7)["steps"]
+    frame = env.render()
+    fps = env.metadata["render_fps"]
+    env.close()
+    back = mediapy.read_video(str(path))
+    # one frame before each step and one after the last: the episode the video says it shows, at the env's rate
+    assert len(back) == steps + 1 and back.shape[1:] == frame.shape == (240, 320, 3), (back.shape, steps)
+    assert back.metadata.fps == fps
+    assert back.std() > 1.0  # not a blank frame
 
 
 def test_cli_train_and_eval(tmp_path):
@@ -198,8 +219,22 @@ def test_non_vectorised_compute_reward_is_detected():
         train.check_goal_env(_NotVectorisedEnv())
 
 
-def test_tensorboard_logs_when_installed(tmp_path):
-    pytest.importorskip("tensorboard")
+def test_tensorboard_logs_the_metrics_rows(tmp_path, monkeypatch):
+    pytest.importorskip("tensorboard", reason="tensorboard is in the dev extra: pip install -e '.[dev]'")
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    monkeypatch.setenv("HRL_EDU_TENSORBOARD", "1")  # the suite turns it off elsewhere (conftest)
     out = _run(tmp_path)
-    events = list((out / "tb").glob("events.out.tfevents.*"))
-    assert events and events[0].stat().st_size > 0
+    acc = EventAccumulator(str(out / "tb"))
+    acc.Reload()
+    rows = train.read_metrics(out)
+    for tag in ("eval_success_rate", "eval_return", "critic_loss"):
+        events = acc.Scalars(tag)
+        assert [e.step for e in events] == [r["env_steps"] for r in rows], tag
+        np.testing.assert_allclose([e.value for e in events], [r[tag] for r in rows], rtol=1e-6, err_msg=tag)
+
+
+def test_tensorboard_off_writes_no_events(tmp_path, monkeypatch):
+    monkeypatch.setenv("HRL_EDU_TENSORBOARD", "0")
+    out = _run(tmp_path)
+    assert not (out / "tb").exists()

@@ -233,9 +233,10 @@ def test_hsac_dcl_improves_on_arm_reach(tmp_path):
     10 000 steps only (the curve every 1 000 steps, over 3 seeds, is data/hsac_dcl/runs/dcl-paper-ng_ArmReach7DoF_s*).
 
     The evaluation set (20 goals, seeds 10000-10019) is easier than it looks: doing nothing already solves 4 goals
-    (0.20, return about -40), since some goals lie within the threshold at reset. Stated result (seed 0): success 0.40,
-    return -30.45 at 10 000 steps. Asserted: success at least 0.15 above doing nothing and above random actions, and
-    the return 5 above doing nothing's.
+    (0.20), since some goals lie within the threshold at reset. Stated result (seed 0, this code): success 0.05 and
+    return -47.05 at 5 000 steps, 0.65 and -21.1 at 10 000 (the shipped seed-0 run, made by an earlier commit, ended
+    at 0.40 and -30.45; the evaluation schedule does not change training). Asserted: success at least 0.15 above doing
+    nothing and above random actions, and the return 5 above doing nothing's.
     """
     out = train.train("hsac-dcl", REACH, steps=10_000, seed=0, out=tmp_path / "r", progress=False,
                       overrides={"eval_every": "5000", "eval_episodes": "20"})

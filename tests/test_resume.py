@@ -48,6 +48,20 @@ def _train(tmp_path, algo, name, steps, resume=False):
                        overrides=None if resume else sets, resume=resume)
 
 
+_STRAIGHT: dict = {}
+
+
+@pytest.fixture(scope="module")
+def straight_runs(tmp_path_factory):
+    """The uninterrupted run of each family, trained once for both tests."""
+    def get(algo):
+        if algo not in _STRAIGHT:
+            _STRAIGHT[algo] = _train(tmp_path_factory.mktemp(algo), algo, "straight", FAMILIES[algo][2])
+        return _STRAIGHT[algo]
+    yield get
+    _STRAIGHT.clear()
+
+
 def _without_wall(rows):
     return [{k: v for k, v in r.items() if k != "wall_s"} for r in rows]
 
@@ -87,10 +101,10 @@ def _assert_same_parameters(a, b):
 
 
 @pytest.mark.parametrize("algo", list(FAMILIES))
-def test_resume_is_bit_for_bit_the_uninterrupted_run(tmp_path, algo):
+def test_resume_is_bit_for_bit_the_uninterrupted_run(tmp_path, algo, straight_runs):
     steps = FAMILIES[algo][2]
     first_eval = int(FAMILIES[algo][1]["eval_every"])
-    straight = _train(tmp_path, algo, "straight", steps)
+    straight = straight_runs(algo)
     part = _train(tmp_path, algo, "part", first_eval)
     assert len(train.read_metrics(part)) == 1
     _train(tmp_path, algo, "part", steps, resume=True)
@@ -102,8 +116,8 @@ def test_resume_is_bit_for_bit_the_uninterrupted_run(tmp_path, algo):
 
 
 @pytest.mark.parametrize("algo", ["sac-her", "ddpg-her", "hac", "chac", "rchac", "hsac-dcl"])
-def test_loaded_checkpoint_reproduces_the_live_agents_last_evaluation(tmp_path, algo):
-    out = _train(tmp_path, algo, "run", FAMILIES[algo][2])
+def test_loaded_checkpoint_reproduces_the_live_agents_last_evaluation(algo, straight_runs):
+    out = straight_runs(algo)
     last = train.read_metrics(out)[-1]
     run = train.load_run(out)
     cfg = run.train_cfg

@@ -421,10 +421,12 @@ def test_cli_report(tmp_path, capsys):
 # A run whose process dies
 # -------------------------------------------------------------------------------------------------
 
-#: a PointReach whose reset with seed 1 kills its process (what an out-of-memory kill looks like to the sweep);
-#: installed as sitecustomize so that every worker process, spawned or Ray's, registers it at start-up
+#: a PointReach whose reset with seed 1 kills its process a second later, while the other runs are training (what
+#: an out-of-memory kill looks like to the sweep); installed as sitecustomize so that every worker process, spawned
+#: or Ray's, registers it at start-up
 _CRASH_MODULE = '''
 import os
+import time
 
 import gymnasium
 
@@ -435,6 +437,7 @@ def _make(**kwargs):
     class DiesOnSeedOne(PointReachEnv):
         def reset(self, *, seed=None, options=None):
             if seed == 1:
+                time.sleep(1.0)
                 os._exit(3)
             return super().reset(seed=seed, options=options)
 
@@ -457,7 +460,7 @@ def dying_env(tmp_path, monkeypatch):
     if "crashtest/DiesOnSeedOne-v0" not in gymnasium.registry:
         exec(_CRASH_MODULE, {})  # the sweep's own process checks the spec with the env
     yield {**{k: v for k, v in SPEC.items() if k != "configs"}, "name": "dies", "env": "crashtest/DiesOnSeedOne-v0",
-           "steps": 100, "seeds": [0, 1, 2]}
+           "steps": 300, "seeds": [0, 1, 2]}
     sys.path.remove(str(site))
 
 
@@ -467,7 +470,7 @@ def _check_death_recorded(manifest, out, how):
     assert how in runs["default_s1"]["error"], runs["default_s1"]["error"]
     for name in ("default_s0", "default_s2"):  # the others finish, in the same sweep
         assert runs[name]["status"] == "done", runs[name]
-        assert [int(r["env_steps"]) for r in _metrics_without_wall(out / name)] == [100]
+        assert [int(r["env_steps"]) for r in _metrics_without_wall(out / name)] == [100, 200, 300]
     assert json.loads((out / "manifest.json").read_text())["runs"] == manifest["runs"]
 
 

@@ -374,8 +374,13 @@ def run_job(job: dict) -> dict:
         from hrl_edu import train
 
         if job["mode"] in ("resume", "warm"):
-            train.train(job["algo"], job["env"], steps=job["steps"], out=out,
-                        resume=True if job["mode"] == "resume" else "warm", progress=False)
+            try:
+                train.train(job["algo"], job["env"], steps=job["steps"], out=out,
+                            resume=True if job["mode"] == "resume" else "warm", progress=False)
+            except train.InconsistentResume:
+                # stopped between the two saves of an evaluation: checkpoint.pt is ahead of resume.pt, so continue
+                # from the checkpoint with empty replay buffers (config.json records the warm restart)
+                train.train(job["algo"], job["env"], steps=job["steps"], out=out, resume="warm", progress=False)
         else:
             train.train(job["algo"], job["env"], steps=job["steps"], seed=job["seed"], out=out,
                         overrides=job["overrides"], preset=job["preset"], env_kwargs=job["env_kwargs"],

@@ -139,3 +139,18 @@ def test_non_finite_setting_on_the_cli_exits_2(tmp_path):
     res = _cli("train", "sac-her", "PointReach-v0", "--steps", "10", "--out", tmp_path / "x", "--quiet",
                "--set", "lr=nan")
     assert res.returncode == 2 and "--set lr=nan: expected a finite number" in res.stderr, res.stderr
+
+
+def test_a_sweep_continues_a_run_stopped_between_the_two_saves_warm(copy, tmp_path):
+    import json
+
+    from hrl_edu import sweep
+
+    early = train.train("sac-her", "PointReach-v0", steps=100, seed=0, out=tmp_path / "early", overrides=TINY,
+                        progress=False)
+    shutil.copy(early / "resume.pt", copy / "resume.pt")
+    result = sweep.run_job({"out": str(copy), "algo": "sac-her", "env": "PointReach-v0", "steps": 300, "seed": 0,
+                            "overrides": {}, "env_kwargs": {}, "preset": None, "mode": "resume"})
+    assert result["status"] == "done", result["error"]
+    assert [r["env_steps"] for r in train.read_metrics(copy)] == [100, 200, 300]
+    assert json.loads((copy / "config.json").read_text())["warm_restarts"][0]["env_steps"] == 200

@@ -464,24 +464,25 @@ def dying_env(tmp_path, monkeypatch):
     sys.path.remove(str(site))
 
 
-def _check_death_recorded(manifest, out, how):
+def _check_death_recorded(manifest, out, how, steps):
     runs = _runs(manifest)
     assert runs["default_s1"]["status"] == "failed", runs["default_s1"]
     assert how in runs["default_s1"]["error"], runs["default_s1"]["error"]
     for name in ("default_s0", "default_s2"):  # the others finish, in the same sweep
         assert runs[name]["status"] == "done", runs[name]
-        assert [int(r["env_steps"]) for r in _metrics_without_wall(out / name)] == [100, 200, 300]
+        assert [int(r["env_steps"]) for r in _metrics_without_wall(out / name)] == list(range(100, steps + 1, 100))
     assert json.loads((out / "manifest.json").read_text())["runs"] == manifest["runs"]
 
 
 def test_local_worker_that_dies_is_recorded_and_the_others_finish(dying_env, tmp_path):
     out = tmp_path / "local_dies"
     manifest = sweep.run_sweep(dying_env, out, backend="local", workers=2, progress=False)
-    _check_death_recorded(manifest, out, "the worker process died")
+    _check_death_recorded(manifest, out, "the worker process died", 300)
 
 
 def test_ray_worker_that_dies_is_recorded_and_the_others_finish(dying_env, tmp_path):
     pytest.importorskip("ray", reason='the ray backend needs `pip install "ray[default]"`')
     out = tmp_path / "ray_dies"
-    manifest = sweep.run_sweep(dying_env, out, backend="ray", workers=2, progress=False)
-    _check_death_recorded(manifest, out, "Ray task failed")
+    # Ray's tasks are separate processes either way; a short run keeps this test quick on a loaded machine
+    manifest = sweep.run_sweep({**dying_env, "steps": 100}, out, backend="ray", workers=2, progress=False)
+    _check_death_recorded(manifest, out, "Ray task failed", 100)

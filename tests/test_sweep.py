@@ -421,14 +421,16 @@ def test_cli_report(tmp_path, capsys):
 # A run whose process dies
 # -------------------------------------------------------------------------------------------------
 
-#: a PointReach whose reset with seed 1 kills its process a second later, while the other runs are training (what
-#: an out-of-memory kill looks like to the sweep); installed as sitecustomize so that every worker process, spawned
-#: or Ray's, registers it at start-up
+#: a PointReach whose reset with seed 1 kills its process (what an out-of-memory kill looks like to the sweep) while
+#: the run of seed 0 is training: seed 0's first reset waits until seed 1 is dying. Installed as sitecustomize so
+#: that every worker process, spawned or Ray's, registers it at start-up.
 _CRASH_MODULE = '''
 import os
 import time
 
 import gymnasium
+
+MARKS = os.environ.get("HRL_EDU_TEST_MARKS", "")
 
 
 def _make(**kwargs):
@@ -437,8 +439,13 @@ def _make(**kwargs):
     class DiesOnSeedOne(PointReachEnv):
         def reset(self, *, seed=None, options=None):
             if seed == 1:
-                time.sleep(1.0)
+                open(os.path.join(MARKS, "dying"), "w").close()
                 os._exit(3)
+            if seed == 0 and MARKS:
+                start = time.time()
+                while not os.path.exists(os.path.join(MARKS, "dying")) and time.time() - start < 120:
+                    time.sleep(0.05)
+                time.sleep(1.0)  # seed 1's process is gone by now; this run is still in flight
             return super().reset(seed=seed, options=options)
 
     return DiesOnSeedOne(**kwargs)
@@ -454,6 +461,8 @@ def dying_env(tmp_path, monkeypatch):
     site.mkdir()
     (site / "sitecustomize.py").write_text(_CRASH_MODULE)
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(site), *filter(None, [os.environ.get("PYTHONPATH")])]))
+    (tmp_path / "marks").mkdir()
+    monkeypatch.setenv("HRL_EDU_TEST_MARKS", str(tmp_path / "marks"))
     sys.path.insert(0, str(site))
     import gymnasium
 

@@ -87,7 +87,8 @@ def test_update_interval_and_the_representation_learns():
     z_before = rep(states)
     # the geometry the stability term claims: anchored states drift less from phi_old with it than without.
     # Two copies of phi after round one; round two differs only in lambda (the same triplets and anchors are drawn).
-    free = Representation(obs_dim=2, config=dataclasses.replace(cfg, stable_coeff=0.0), seed=0)
+    # (lambda = 1e-12, not 0: lambda = 0 switches the term off, anchors included, and the anchors are compared)
+    free = Representation(obs_dim=2, config=dataclasses.replace(cfg, stable_coeff=1e-12), seed=0)
     free.load_state_dict(rep.state_dict())
     rep.config = dataclasses.replace(cfg, stable_coeff=1.0)
     second = rep.update(states, ep_ids, first["priorities"])

@@ -5,6 +5,7 @@ from pathlib import Path
 
 import pytest
 import torch
+from state_paths import tensors as _tensors
 
 from hrl_edu import train
 
@@ -25,17 +26,6 @@ def test_data_is_small():
     total = sum(p.stat().st_size for p in DATA.rglob("*") if p.is_file())
     assert total < 50 * 2**20, f"data/ holds {total / 2**20:.1f} MB; keep it under 50 MB"
     assert not list(DATA.rglob("resume.pt")), "resume.pt (replay buffers) must not be shipped in data/"
-
-
-def _tensors(state, prefix=""):
-    if isinstance(state, torch.Tensor):
-        yield prefix, state
-    elif isinstance(state, dict):
-        for k, v in state.items():
-            yield from _tensors(v, f"{prefix}/{k}")
-    elif isinstance(state, (list, tuple)):
-        for i, v in enumerate(state):
-            yield from _tensors(v, f"{prefix}/{i}")
 
 
 @pytest.mark.parametrize("entry", MANIFEST, ids=lambda e: e["name"])

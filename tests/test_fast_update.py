@@ -11,6 +11,7 @@ import inspect
 import numpy as np
 import pytest
 import torch
+from state_paths import tensors
 
 from hrl_edu import fast_update
 from hrl_edu.ddpg import DDPG, DDPGConfig
@@ -64,18 +65,6 @@ def make(kind: str, options: dict, fast: bool):
     if kind == "sac":
         return SAC(OBS, GOAL, [-1, -2], [1, 2], SACConfig(hidden=(32, 32), fast_update=fast, **options), seed=3)
     return DiscreteSAC(OBS, N_OPTIONS, DiscreteSACConfig(hidden=(32, 32), fast_update=fast, **options), seed=3)
-
-
-def tensors(state, prefix=""):
-    """Every tensor of a (nested) state dict, by path; generator states compare as tensors too."""
-    if isinstance(state, torch.Tensor):
-        yield prefix, state
-    elif isinstance(state, dict):
-        for k, v in state.items():
-            yield from tensors(v, f"{prefix}/{k}")
-    elif isinstance(state, list | tuple):
-        for i, v in enumerate(state):
-            yield from tensors(v, f"{prefix}/{i}")
 
 
 def max_differences(kind: str, options: dict, n_updates: int = 6) -> tuple[float, float, dict]:

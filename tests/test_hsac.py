@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 import torch
+from state_paths import tensors as _tensors
 
 from hrl_edu import baselines, hsac, shaping, train
 from hrl_edu.curriculum import CurriculumConfig
@@ -33,6 +34,7 @@ def agent(env, seed=0, subgoals=None, **kw):
 
 
 def test_registered_as_hsac_and_hsac_dcl():
+    train._load_plugins()   # what every lookup by name does first (importing a module registers nothing)
     assert {"hsac", "hsac-dcl"} <= set(train.ALGORITHMS)
     with pytest.raises(ValueError, match="preset"):
         train.ALGORITHMS["hsac"].defaults(None, "reverse")  # hsac has no curriculum to vary
@@ -189,18 +191,6 @@ def test_checkpoint_round_trip_gives_identical_greedy_actions(env, tmp_path):
             assert np.array_equal(x, y) and a.active[0] == b.active[0]
             obs, *_ = env.step(x)
     assert a.run_episode(env, train=False, seed=9)["return"] == b.run_episode(env, train=False, seed=9)["return"]
-
-
-def _tensors(obj, prefix=""):
-    """Every tensor and array of a nested state dict, by path, as numpy."""
-    if isinstance(obj, (torch.Tensor, np.ndarray)):
-        yield prefix, np.asarray(obj.detach() if isinstance(obj, torch.Tensor) else obj)
-    elif isinstance(obj, dict):
-        for k, v in obj.items():
-            yield from _tensors(v, f"{prefix}/{k}")
-    elif isinstance(obj, (list, tuple)):
-        for i, v in enumerate(obj):
-            yield from _tensors(v, f"{prefix}/{i}")
 
 
 def test_train_load_run_and_resume_exactly(tmp_path):

@@ -15,6 +15,7 @@ Two properties, each of which fails when its mechanism is switched off:
 import numpy as np
 import pytest
 import torch
+from state_paths import tensors as _tensors
 
 from hrl_edu import train
 
@@ -71,20 +72,6 @@ def _same_nan(a, b):
     if len(a) != len(b) or any(set(x) != set(y) for x, y in zip(a, b, strict=True)):
         return False
     return all(x[k] == y[k] or (x[k] != x[k] and y[k] != y[k]) for x, y in zip(a, b, strict=True) for k in x)
-
-
-def _tensors(obj, prefix=""):
-    """Every tensor and array in a nested state dict, by path."""
-    if isinstance(obj, torch.Tensor):
-        yield prefix, obj.detach().cpu().numpy()
-    elif isinstance(obj, np.ndarray):
-        yield prefix, obj
-    elif isinstance(obj, dict):
-        for k, v in obj.items():
-            yield from _tensors(v, f"{prefix}/{k}")
-    elif isinstance(obj, (list, tuple)):
-        for i, v in enumerate(obj):
-            yield from _tensors(v, f"{prefix}/{i}")
 
 
 def _differing(a, b) -> list[str]:

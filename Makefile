@@ -9,6 +9,8 @@ LAB_STAMP   := $(VENV)/.hrl-edu-lab
 STAMP       := $(VENV)/.hrl-edu-installed
 LAB_EXTRAS  ?= robotics
 TEST_EXTRAS ?= dev,robotics,ray
+# pytest-xdist workers for `make test` (tests/conftest.py keeps tests that share a fixture on one worker)
+TEST_WORKERS ?= 2
 
 .PHONY: lab test test-fast demo bench strip lint doctor clean assignments grade docs test-browser
 
@@ -28,9 +30,9 @@ $(STAMP): pyproject.toml constraints.txt | $(VENV)/bin/python
 lab: $(LAB_STAMP)
 	$(BIN)/jupyter lab --notebook-dir=tutorials --port=$(PORT) $(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS)
 
-## test: the whole suite, notebooks and slow learning checks included, at the smoke budget
+## test: the whole suite, notebooks and slow learning checks included, at the smoke budget, on TEST_WORKERS processes
 test: $(STAMP)
-	HRL_EDU_BUDGET=smoke $(BIN)/python -m pytest
+	HRL_EDU_BUDGET=smoke $(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadgroup
 
 ## test-browser: only the tutorials' knobs in JupyterLab + headless Chromium (needs Debian's chromium; part of `make test`)
 test-browser: $(STAMP)

@@ -24,3 +24,25 @@ def course_build(tmp_path_factory):
     out = tmp_path_factory.mktemp("assignments")
     assignments.build(out, cell_timeout=10)
     return out
+
+
+# `make test` runs the suite on two workers (pytest-xdist, `--dist loadgroup`). Tests that share a module-scoped
+# fixture (a trained run, a JupyterLab server) stay on one worker so the fixture is built once; the coursework and
+# site tests share the session's assignments build; test_resume's two tests of a family share its straight run.
+# Everything else is spread test by test.
+_GROUPS = {"test_coursework.py": "course", "test_docs.py": "course"}
+_MODULE_GROUPED = {"test_browser.py", "test_chac.py", "test_sweep.py", "test_bad_states.py"}
+
+
+def _group(item) -> str | None:
+    name = item.path.name
+    if name == "test_resume.py" and hasattr(item, "callspec") and "algo" in item.callspec.params:
+        return f"resume-{item.callspec.params['algo']}"
+    return _GROUPS.get(name) or (name if name in _MODULE_GROUPED else None)
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        group = _group(item)
+        if group:
+            item.add_marker(pytest.mark.xdist_group(group))

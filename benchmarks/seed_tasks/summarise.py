@@ -90,7 +90,28 @@ def summarise_sweep(sweep: Path) -> tuple[list[str], Path | None]:
     plt.close(fig)
     lines += comparisons(sweep, manifest)
     lines += ["", f"![{sweep.name}]({png.name})", ""]
+    lines += walks(sweep)
     return lines, png
+
+
+def walks(sweep: Path) -> list[str]:
+    """The table and figure of benchmarks/seed_tasks/walks.py for this sweep, when it has been run."""
+    path = DATA / f"{sweep.name}_walks.json"
+    if not path.exists():
+        return []
+    w = json.loads(path.read_text())
+    lines = [f"Where the greedy episodes go: `{w['command']}` (commit `{w['commit']}`, {w['date']}), each seed's "
+             "checkpoint on the 20 evaluation goals. *m/attempt*: how far level 0 moved per subgoal (x, y); "
+             "*bound*: attempts x m/attempt, the farthest an episode gets at that pace; *progress*: how much closer "
+             "to the goal the ant ended than it started.", "",
+             "| run | env steps | success | subgoals reached | subgoal distance (m) | m/attempt | bound (m) | "
+             "start to goal (m) | progress (m) | ends in the goal's room |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for name, r in w["runs"].items():
+        lines.append(f"| {name} | {r['env_steps'] / 1000:.0f}k | {r['success']:.2f} | {r['hit_rate']:.2f} | "
+                     f"{r['subgoal_distance']:.2f} | {r['moved_per_attempt']:.2f} | {r['reach_bound']:.1f} | "
+                     f"{r['start_to_goal']:.1f} | {r['progress']:.1f} | {r['ends_in_goal_room']:.2f} |")
+    return lines + ["", f"![{sweep.name} walks]({sweep.name}_walks.png)", ""]
 
 
 def _base(config: dict, configs: list[dict]) -> dict | None:

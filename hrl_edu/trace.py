@@ -28,7 +28,7 @@ from collections.abc import Callable
 import gymnasium as gym
 import numpy as np
 
-__all__ = ["greedy_trace", "summarise"]
+__all__ = ["greedy_trace", "summarise", "walk_summary"]
 
 
 def greedy_trace(agent, env: gym.Env, seed: int | None = None,
@@ -117,4 +117,41 @@ def summarise(episodes: list[dict], dims=None, threshold=None) -> dict:
         "moved": float(moved.mean()),
         "closer": float((dist - left).mean()),
         **extra,
+    }
+
+
+def _quadrant(p) -> tuple[bool, bool]:
+    return bool(p[0] > 0), bool(p[1] > 0)
+
+
+def walk_summary(episodes: list[dict], dims=slice(0, 2)) -> dict:
+    """Where traced episodes went, in the coordinates ``dims`` of the subgoal (default the first two: x, y).
+
+    To tell a slow level 0 from a top level that does not steer: ``moved`` (per attempt) and ``attempts`` (per
+    episode) as in :func:`summarise`, ``bound`` = attempts x moved (how far an episode walks at that pace),
+    ``start_to_goal`` and ``end_to_goal`` (mean distances; the start is the first attempt's start, the end the last
+    attempt's end), ``progress`` = their mean difference, and ``ends_in_goal_quadrant``: the share of episodes that
+    end in the goal's quadrant around the origin (the goal's room, in a four-rooms arena centred there), also for
+    episodes that start one quadrant away (``_adjacent``) and diagonally opposite (``_diagonal``; None when there
+    is no such episode). A bound well above start_to_goal with little progress: the ant walks, nobody steers it.
+    """
+    if not episodes:
+        raise ValueError("walk_summary needs at least one traced episode")
+    s = summarise(episodes, dims=dims)
+    start = np.array([ep["attempts"][0]["start"][dims] for ep in episodes], np.float64)
+    end = np.array([ep["attempts"][-1]["end"][dims] for ep in episodes], np.float64)
+    goal = np.array([np.asarray(ep["goal"], np.float64)[dims] for ep in episodes])
+    d0, d1 = np.linalg.norm(start - goal, axis=1), np.linalg.norm(end - goal, axis=1)
+    apart = np.array([sum(a != b for a, b in zip(_quadrant(p), _quadrant(g), strict=True)) for p, g in zip(start, goal, strict=True)])
+    home = np.array([_quadrant(e) == _quadrant(g) for e, g in zip(end, goal, strict=True)])
+
+    def share(mask):
+        return float(home[mask].mean()) if mask.any() else None
+
+    return {
+        "episodes": s["episodes"], "success": s["success"], "hit_rate": s["hit_rate"], "attempts": s["attempts"],
+        "moved": s["moved"], "subgoal_distance": s["subgoal_distance"], "bound": s["attempts"] * s["moved"],
+        "start_to_goal": float(d0.mean()), "end_to_goal": float(d1.mean()), "progress": float((d0 - d1).mean()),
+        "ends_in_goal_quadrant": float(home.mean()),
+        "ends_in_goal_quadrant_adjacent": share(apart == 1), "ends_in_goal_quadrant_diagonal": share(apart == 2),
     }

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from hrl_edu import trace
@@ -33,3 +34,24 @@ def test_trace_refuses_other_depths():
     run = train_mod.load_run(DATA / "runs" / "hac3_FourRooms_s0")
     with pytest.raises(ValueError, match="2-level HAC only"):
         trace.greedy_trace(run.agent, run.make_env(), seed=0)
+
+
+def _episode(start, ends, goal, success=False):
+    pts = [np.array(start, float)] + [np.array(e, float) for e in ends]
+    return {"goal": np.array(goal, float), "is_success": success, "steps": 10 * len(ends),
+            "attempts": [{"start": a, "end": b, "subgoal": b, "reached": True, "steps": 10} for a, b in zip(pts[:-1], pts[1:], strict=True)]}
+
+
+def test_walk_summary_on_hand_made_paths():
+    # walks 1 m per attempt, 4 attempts, from (-3, 3) towards (3, 3): ends at (1, 3), in the goal's quadrant
+    east = _episode([-3, 3], [[-2, 3], [-1, 3], [0, 3], [1, 3]], [3, 3])
+    # walks 4 x 1 m in a square: back where it started, two quadrants from its goal
+    loop = _episode([-3, -3], [[-2, -3], [-2, -2], [-3, -2], [-3, -3]], [3, 3])
+    w = trace.walk_summary([east, loop])
+    assert w["moved"] == pytest.approx(1.0) and w["attempts"] == 4 and w["bound"] == pytest.approx(4.0)
+    assert w["start_to_goal"] == pytest.approx((6 + 6 * np.sqrt(2)) / 2)
+    assert w["progress"] == pytest.approx((6 - 2) / 2)  # the loop makes none
+    assert w["ends_in_goal_quadrant"] == 0.5
+    assert w["ends_in_goal_quadrant_adjacent"] == 1.0 and w["ends_in_goal_quadrant_diagonal"] == 0.0
+    with pytest.raises(ValueError, match="at least one"):
+        trace.walk_summary([])

@@ -105,12 +105,12 @@ def walks(sweep: Path) -> list[str]:
              "*bound*: attempts x m/attempt, the farthest an episode gets at that pace; *progress*: how much closer "
              "to the goal the ant ended than it started.", "",
              "| run | env steps | success | subgoals reached | subgoal distance (m) | m/attempt | bound (m) | "
-             "start to goal (m) | progress (m) | ends in the goal's room |",
+             "start to goal (m) | progress (m) | ends in the goal's quadrant (room) |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for name, r in w["runs"].items():
         lines.append(f"| {name} | {r['env_steps'] / 1000:.0f}k | {r['success']:.2f} | {r['hit_rate']:.2f} | "
-                     f"{r['subgoal_distance']:.2f} | {r['moved_per_attempt']:.2f} | {r['reach_bound']:.1f} | "
-                     f"{r['start_to_goal']:.1f} | {r['progress']:.1f} | {r['ends_in_goal_room']:.2f} |")
+                     f"{r['subgoal_distance']:.2f} | {r['moved']:.2f} | {r['bound']:.1f} | "
+                     f"{r['start_to_goal']:.1f} | {r['progress']:.1f} | {r['ends_in_goal_quadrant']:.2f} |")
     return lines + ["", f"![{sweep.name} walks]({sweep.name}_walks.png)", ""]
 
 

@@ -6,7 +6,7 @@ Success alone says that an episode failed, not where. For each run with a checkp
 goals (seeds eval_seed .. eval_seed + 19, the episodes of the run's own evaluation) through
 :func:`hrl_edu.trace.greedy_trace` and records, per seed: success, the share of subgoals level 0 reached, how far
 level 0 moved per attempt and how far its subgoals were (x, y), how much closer to the goal the ant ended than it
-started, and the share of episodes that ended in the goal's room (four-rooms arenas). The figure draws each
+started, and the share of episodes that ended in the goal's quadrant (its room, in a four-rooms arena). The figure draws each
 episode's path (the ends of its attempts) over the arena, green when it reached the goal.
 
 Reading it: an episode of n attempts of d metres each walks about n * d (the *bound*). A bound below the distance to
@@ -26,32 +26,6 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "data" / "seed_tasks"
-
-
-def _room(p) -> tuple[int, int]:
-    return int(p[0] > 0), int(p[1] > 0)
-
-
-def walk_stats(episodes: list[dict]) -> dict:
-    """Per-seed numbers of traced episodes (x, y are the first two subgoal coordinates)."""
-    from hrl_edu import trace
-
-    s = trace.summarise(episodes, dims=slice(0, 2))
-    start = np.array([ep["attempts"][0]["start"][:2] for ep in episodes])
-    end = np.array([ep["attempts"][-1]["end"][:2] for ep in episodes])
-    goal = np.array([np.asarray(ep["goal"])[:2] for ep in episodes])
-    d0, d1 = np.linalg.norm(start - goal, axis=1), np.linalg.norm(end - goal, axis=1)
-    rooms_apart = np.array([sum(a != b for a, b in zip(_room(p), _room(g), strict=True)) for p, g in zip(start, goal, strict=True)])
-    in_room = np.array([_room(e) == _room(g) for e, g in zip(end, goal, strict=True)])
-    return {
-        "success": s["success"], "hit_rate": s["hit_rate"], "attempts": s["attempts"],
-        "moved_per_attempt": s["moved"], "subgoal_distance": s["subgoal_distance"],
-        "reach_bound": s["attempts"] * s["moved"],  # metres an episode can cover at this pace
-        "start_to_goal": float(d0.mean()), "end_to_goal": float(d1.mean()), "progress": float((d0 - d1).mean()),
-        "ends_in_goal_room": float(in_room.mean()),
-        "ends_in_goal_room_adjacent": float(in_room[rooms_apart == 1].mean()) if (rooms_apart == 1).any() else None,
-        "ends_in_goal_room_diagonal": float(in_room[rooms_apart == 2].mean()) if (rooms_apart == 2).any() else None,
-    }
 
 
 def _walls(ax, env) -> None:
@@ -102,7 +76,7 @@ def main(argv=None) -> int:
         seed0 = run.train_cfg.eval_seed
         eps = [trace.greedy_trace(run.agent, env, seed=seed0 + i) for i in range(args.episodes)]
         steps = int(train.read_metrics(sweep / r["name"])[-1]["env_steps"])
-        stats = {"env_steps": steps, **walk_stats(eps)}
+        stats = {"env_steps": steps, **trace.walk_summary(eps)}
         result["runs"][r["name"]] = stats
         _walls(ax, env)
         for ep in eps:
@@ -111,7 +85,7 @@ def main(argv=None) -> int:
             ax.plot(*pts[0], "o", ms=2.5, color="k")
             ax.plot(*np.asarray(ep["goal"])[:2], "*", ms=6, color="tab:blue")
         ax.set_aspect("equal")
-        ax.set_title(f"{r['name']} at {steps // 1000}k\nsuccess {stats['success']:.2f}, {stats['moved_per_attempt']:.2f} m/attempt",
+        ax.set_title(f"{r['name']} at {steps // 1000}k\nsuccess {stats['success']:.2f}, {stats['moved']:.2f} m/attempt",
                      fontsize=8)
         ax.tick_params(labelsize=7)
         print(f"{r['name']} ({steps} steps): " + ", ".join(f"{k} {v:.2f}" for k, v in stats.items()

@@ -205,18 +205,10 @@ def subgoal_alignment(agent, env, episodes: int = 4, seed: int = 10_000, dims=sl
     """
     from hrl_edu import trace
 
-    cos, dist, hits, success = [], [], [], []
-    for i in range(episodes):
-        ep = trace.greedy_trace(agent, env, seed=seed + i)
-        g = np.asarray(ep["goal"])[dims]
-        for a in ep["attempts"]:
-            d = (a["subgoal"] - a["start"])[dims]
-            t = g - a["start"][dims]
-            if np.linalg.norm(d) > 1e-9 and np.linalg.norm(t) > 1e-9:
-                cos.append(float(np.dot(d, t) / np.linalg.norm(d) / np.linalg.norm(t)))
-            dist.append(float(np.linalg.norm(d)))
-        hits.append(ep["hit_rate"])
-        success.append(ep["is_success"])
+    eps = [trace.greedy_trace(agent, env, seed=seed + i) for i in range(episodes)]
+    cos = trace.cos_to_goal(eps, dims)
+    dist = [float(np.linalg.norm((a["subgoal"] - a["start"])[dims])) for ep in eps for a in ep["attempts"]]
+    hits, success = [ep["hit_rate"] for ep in eps], [ep["is_success"] for ep in eps]
     return {"cos_to_goal": float(np.mean(cos)) if cos else float("nan"), "hit_rate": float(np.mean(hits)),
             "subgoal_distance": float(np.mean(dist)), "success": float(np.mean(success))}
 

@@ -28,7 +28,7 @@ from collections.abc import Callable
 import gymnasium as gym
 import numpy as np
 
-__all__ = ["greedy_trace", "summarise", "walk_summary"]
+__all__ = ["cos_to_goal", "greedy_trace", "summarise", "walk_summary"]
 
 
 def greedy_trace(agent, env: gym.Env, seed: int | None = None,
@@ -120,6 +120,19 @@ def summarise(episodes: list[dict], dims=None, threshold=None) -> dict:
     }
 
 
+def cos_to_goal(episodes: list[dict], dims=slice(0, 2)) -> list[float]:
+    """Per attempt, the cosine between the subgoal's direction from the attempt's start and the goal's direction
+    (coordinates ``dims``); attempts with a zero offset or already at the goal are left out."""
+    cos = []
+    for ep in episodes:
+        g = np.asarray(ep["goal"], np.float64)[dims]
+        for a in ep["attempts"]:
+            d, t = (a["subgoal"] - a["start"])[dims], g - a["start"][dims]
+            if np.linalg.norm(d) > 1e-9 and np.linalg.norm(t) > 1e-9:
+                cos.append(float(np.dot(d, t) / np.linalg.norm(d) / np.linalg.norm(t)))
+    return cos
+
+
 def _quadrant(p) -> tuple[bool, bool]:
     return bool(p[0] > 0), bool(p[1] > 0)
 
@@ -129,6 +142,7 @@ def walk_summary(episodes: list[dict], dims=slice(0, 2)) -> dict:
 
     To tell a slow level 0 from a top level that does not steer: ``moved`` (per attempt) and ``attempts`` (per
     episode) as in :func:`summarise`, ``bound`` = attempts x moved (how far an episode walks at that pace),
+    ``cos_to_goal`` (mean of :func:`cos_to_goal`: ~1 the top level points at the goal, ~0 anywhere),
     ``start_to_goal`` and ``end_to_goal`` (mean distances; the start is the first attempt's start, the end the last
     attempt's end), ``progress`` = their mean difference, and ``ends_in_goal_quadrant``: the share of episodes that
     end in the goal's quadrant around the origin (the goal's room, in a four-rooms arena centred there), also for
@@ -148,9 +162,12 @@ def walk_summary(episodes: list[dict], dims=slice(0, 2)) -> dict:
     def share(mask):
         return float(home[mask].mean()) if mask.any() else None
 
+    cos = cos_to_goal(episodes, dims)
+
     return {
         "episodes": s["episodes"], "success": s["success"], "hit_rate": s["hit_rate"], "attempts": s["attempts"],
         "moved": s["moved"], "subgoal_distance": s["subgoal_distance"], "bound": s["attempts"] * s["moved"],
+        "cos_to_goal": float(np.mean(cos)) if cos else float("nan"),
         "start_to_goal": float(d0.mean()), "end_to_goal": float(d1.mean()), "progress": float((d0 - d1).mean()),
         "ends_in_goal_quadrant": float(home.mean()),
         "ends_in_goal_quadrant_adjacent": share(apart == 1), "ends_in_goal_quadrant_diagonal": share(apart == 2),

@@ -53,5 +53,8 @@ def test_walk_summary_on_hand_made_paths():
     assert w["progress"] == pytest.approx((6 - 2) / 2)  # the loop makes none
     assert w["ends_in_goal_quadrant"] == 0.5
     assert w["ends_in_goal_quadrant_adjacent"] == 1.0 and w["ends_in_goal_quadrant_diagonal"] == 0.0
+    # east's 4 subgoals point at the goal (cos 1); the loop's, seen from each start: east 1/sqrt2, north
+    # 6/sqrt61 (goal 5, 6 away), west -1/sqrt2, south -5/sqrt61 (goal 6, 5 away)
+    assert w["cos_to_goal"] == pytest.approx((4 + 1 / np.sqrt(61)) / 8)
     with pytest.raises(ValueError, match="at least one"):
         trace.walk_summary([])

@@ -102,15 +102,21 @@ def walks(sweep: Path) -> list[str]:
     w = json.loads(path.read_text())
     lines = [f"Where the greedy episodes go: `{w['command']}` (commit `{w['commit']}`, {w['date']}), each seed's "
              "checkpoint on the 20 evaluation goals. *m/attempt*: how far level 0 moved per subgoal (x, y); "
-             "*bound*: attempts x m/attempt, the farthest an episode gets at that pace; *progress*: how much closer "
-             "to the goal the ant ended than it started.", "",
+             "*bound*: attempts x m/attempt, how far an episode walks at that pace; *cos*: whether level 1's subgoals "
+             "point at the goal; *progress*: how much closer to the goal the ant ended than it started; *adjacent*, "
+             "*diagonal*: goals one and two doorways away.", "",
              "| run | env steps | success | subgoals reached | subgoal distance (m) | m/attempt | bound (m) | "
-             "start to goal (m) | progress (m) | ends in the goal's quadrant (room) |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "cos(subgoal, goal) | start to goal (m) | progress (m) | ends in the goal's room: all / adjacent / diagonal |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+
+    def pct(x):
+        return "-" if x is None else f"{x:.2f}"
+
     for name, r in w["runs"].items():
         lines.append(f"| {name} | {r['env_steps'] / 1000:.0f}k | {r['success']:.2f} | {r['hit_rate']:.2f} | "
-                     f"{r['subgoal_distance']:.2f} | {r['moved']:.2f} | {r['bound']:.1f} | "
-                     f"{r['start_to_goal']:.1f} | {r['progress']:.1f} | {r['ends_in_goal_quadrant']:.2f} |")
+                     f"{r['subgoal_distance']:.2f} | {r['moved']:.2f} | {r['bound']:.1f} | {r['cos_to_goal']:+.2f} | "
+                     f"{r['start_to_goal']:.1f} | {r['progress']:.1f} | {pct(r['ends_in_goal_quadrant'])} / "
+                     f"{pct(r['ends_in_goal_quadrant_adjacent'])} / {pct(r['ends_in_goal_quadrant_diagonal'])} |")
     return lines + ["", f"![{sweep.name} walks]({sweep.name}_walks.png)", ""]
 
 

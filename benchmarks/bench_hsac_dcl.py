@@ -4,6 +4,8 @@ Variants (``--variants``, default all):
 
 ================================  ============================================================
 ``sac``, ``sac-her``              flat SAC without / with HER (``hrl_edu.train``)
+``sac-her-ng``                    flat SAC+HER with the sub-controllers' Ng shaping: the control that
+                                  separates the decomposition from the shaping
 ``hsac-ng``, ``hsac-paper``       hierarchy, options practised uniformly, Ng / paper shaping
 ``dcl-<variant>-<shaping>``       hierarchy + dynamic curriculum; variant in paper | reverse |
                                   lp (learning_progress); shaping in ng | paper
@@ -48,7 +50,8 @@ CURRICULA = {"paper": "paper", "reverse": "reverse", "lp": "learning_progress"}
 
 def variants() -> dict[str, tuple[str, dict]]:
     """name -> (algorithm, overrides)."""
-    out = {"sac-her": ("sac-her", {}), "sac": ("sac", {})}
+    # sac-her-ng: the flat control with the sub-controllers' Ng shaping (same potential and scale)
+    out = {"sac-her": ("sac-her", {}), "sac": ("sac", {}), "sac-her-ng": ("sac-her", {"shaping": "ng"})}
     for shaping in ("ng", "paper"):  # Ng shaping first: the most informative runs finish first
         out[f"hsac-{shaping}"] = ("hsac", {"shaping": shaping})
         for short, variant in CURRICULA.items():
@@ -113,9 +116,11 @@ def main(argv=None) -> int:
     extra = dict(kv.split("=", 1) for kv in args.set)
 
     results = []
-    for name in chosen:
-        algo, ov = table[name]
-        for seed in args.seeds:
+    # seeds outermost: an interrupted benchmark has every variant at the same number of seeds (complete runs are
+    # reused when it is started again)
+    for seed in args.seeds:
+        for name in chosen:
+            algo, ov = table[name]
             run_dir = out / "runs" / f"{name}_{args.env.split('-')[0]}_s{seed}"
             overrides = {"eval_every": str(args.eval_every), "eval_episodes": str(args.eval_episodes), **ov}
             overrides["hidden" if algo in ("sac", "sac-her") else "sac.hidden"] = args.hidden
@@ -152,7 +157,8 @@ def main(argv=None) -> int:
         row = {"variant": name, "n_seeds": len(rs)}
         for key in ("avg_return", "avg_return01", "final_success", "final_return"):
             v = np.array([r[key] for r in rs], dtype=float)
-            row[f"{key}_mean"], row[f"{key}_std"] = round(float(v.mean()), 3), round(float(v.std()), 3)
+            sd = float(v.std(ddof=1)) if len(v) > 1 else float("nan")
+            row[f"{key}_mean"], row[f"{key}_std"] = round(float(v.mean()), 3), round(sd, 3)
         hits = [r["steps_to_threshold"] for r in rs if r["steps_to_threshold"] != ""]
         row["reached_threshold"] = f"{len(hits)}/{len(rs)}"
         row["steps_to_threshold_mean"] = round(float(np.mean(hits)), 1) if hits else ""
@@ -161,6 +167,32 @@ def main(argv=None) -> int:
         w = csv.DictWriter(fh, fieldnames=list(summary[0]))
         w.writeheader()
         w.writerows(summary)
+
+    # the three questions, each a pair that differs in one thing: Welch's 95% interval of the difference of mean
+    # avg_return01 and final success; "inconclusive" when it spans 0 or an arm has fewer than 5 seeds
+    from hrl_edu import report
+
+    diffs = []
+    for a, b, question in (("sac-her-ng", "sac-her", "shaping, flat"), ("hsac-ng", "sac-her-ng", "the decomposition"),
+                           ("dcl-paper-ng", "hsac-ng", "the curriculum"), ("dcl-reverse-ng", "hsac-ng", "the reversed curriculum")):
+        ra = [r for r in results if r["variant"] == a]
+        rb = [r for r in results if r["variant"] == b]
+        if len(ra) < 2 or len(rb) < 2:
+            continue
+        for key in ("avg_return01", "final_success"):
+            xa, xb = [r[key] for r in ra], [r[key] for r in rb]
+            lo, hi = report.welch_diff_ci(xa, xb)
+            v = report.verdict((lo, hi)) if min(len(xa), len(xb)) >= 5 else "inconclusive"
+            diffs.append({"question": question, "a": a, "b": b, "metric": key, "n_a": len(xa), "n_b": len(xb),
+                          "difference": round(float(np.mean(xa) - np.mean(xb)), 3), "lo": round(lo, 3),
+                          "hi": round(hi, 3), "verdict": v})
+            print(f"{question:>24}: {a} - {b}, {key}: {diffs[-1]['difference']:+.3f} [{lo:+.3f}, {hi:+.3f}] "
+                  f"({len(xa)} vs {len(xb)} seeds) -> {v}")
+    if diffs:
+        with (out / "differences.csv").open("w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(diffs[0]))
+            w.writeheader()
+            w.writerows(diffs)
 
     import matplotlib
 

@@ -291,6 +291,7 @@ def sample_her_batch(
     strategy="future",
     n_sampled_goal: int = 4,
     terminate_on_success: bool = False,
+    keep: tuple[str, ...] = (),
 ) -> dict[str, np.ndarray]:
     r"""Sample a learner batch from ``buffer`` with a fraction :math:`1 - 1/(k+1)` relabelled.
 
@@ -303,6 +304,8 @@ def sample_her_batch(
             signature of :func:`future_goal_indices`.
         n_sampled_goal: :math:`k`; 0 turns HER off (the batch is exactly what was stored).
         terminate_on_success: see :func:`relabel`.
+        keep: more buffer fields to return as they are stored (e.g. ``("achieved_goal", "next_achieved_goal")``
+            for a shaping term computed against the batch's goals).
 
     Returns:
         ================  =====================  ==============================================
@@ -322,9 +325,11 @@ def sample_her_batch(
     if isinstance(batch_size, bool) or not isinstance(batch_size, (int, np.integer)) or batch_size < 1:
         raise ValueError(f"sample_her_batch: batch_size must be a positive int, got {batch_size!r}")
     names = ["obs", "desired_goal", "action", "reward", "next_obs", "terminated"]
+    names += [k for k in keep if k not in names]
     n_her = int(rho * batch_size)
-    if n_her:
+    if n_her and "next_achieved_goal" not in names:
         names.append("next_achieved_goal")
+    if n_her:
         if reward_fn is None:
             raise ValueError(
                 "sample_her_batch: reward_fn is None but n_sampled_goal > 0 needs it to recompute rewards"
@@ -358,6 +363,7 @@ def sample_her_batch(
         "next_obs": rows["next_obs"].astype(f32, copy=False),
         "terminated": rows["terminated"].astype(f32, copy=False),
         "her_mask": her_mask,
+        **{k: rows[k] for k in keep},
     }
 
 

@@ -30,6 +30,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import json
+import math
 import os
 import subprocess
 import time
@@ -44,7 +45,7 @@ import numpy as np
 import torch
 from gymnasium import spaces
 
-from hrl_edu import her
+from hrl_edu import her, shaping
 from hrl_edu.ddpg import DDPG, DDPGConfig
 from hrl_edu.envs.contract import contract
 from hrl_edu.replay import EpisodeReplay, goal_fields
@@ -111,6 +112,13 @@ class OffPolicyConfig:
     """HER goal choice: future | final | episode."""
     n_sampled_goal: int = 4
     """Relabelled goals per real one (HER ratio k/(k+1)); 0 turns HER off."""
+    shaping: str = "none"
+    """``ng``: add Ng et al.'s potential-based term gamma * Phi(s', g) - Phi(s, g) to every sampled reward, with
+    Phi = -distance(achieved, g) / potential_scale (:mod:`hrl_edu.shaping`), computed against each row's goal after
+    relabelling; the flat control for HSAC-DCL's shaped sub-controllers. ``none``: the sparse reward. (The paper's
+    form needs the episode's start, which the flat buffer does not keep.)"""
+    potential_scale: float = 0.05
+    """Phi's distance unit (HSAC's default: the success threshold)."""
 
     def __post_init__(self):
         for name in ("buffer_size", "batch_size", "train_freq", "gradient_steps"):
@@ -119,6 +127,11 @@ class OffPolicyConfig:
         if self.n_sampled_goal < 0:
             raise ValueError(f"n_sampled_goal must be >= 0; got {self.n_sampled_goal}")
         her.get_strategy(self.her_strategy)  # raises for an unknown name
+        if self.shaping not in ("none", "ng"):
+            raise ValueError(f"shaping {self.shaping!r} unknown for the flat loop; allowed: none, ng")
+        if not (isinstance(self.potential_scale, (int, float)) and math.isfinite(self.potential_scale)
+                and self.potential_scale > 0):
+            raise ValueError(f"potential_scale must be a finite number > 0; got {self.potential_scale!r}")
 
 
 # -------------------------------------------------------------------------------------------------
@@ -235,6 +248,7 @@ class FlatAgent:
         )
 
     def update(self) -> dict[str, float]:
+        shaped = self.loop.shaping == "ng"
         batch = her.sample_her_batch(
             self.buffer,
             self.loop.batch_size,
@@ -243,7 +257,15 @@ class FlatAgent:
             strategy=self.loop.her_strategy,
             n_sampled_goal=self.loop.n_sampled_goal,
             terminate_on_success=self.terminate_on_success,
+            keep=("achieved_goal", "next_achieved_goal") if shaped else (),
         )
+        if shaped:
+            # CRITICAL: against the row's goal *after* relabelling, or a hindsight row keeps the old goal's term
+            scale, g = self.loop.potential_scale, batch["goal"]
+            phi = shaping.negative_distance(batch.pop("achieved_goal"), g, scale)
+            phi_next = shaping.negative_distance(batch.pop("next_achieved_goal"), g, scale)
+            term = shaping.ng_shaping(phi, phi_next, self.learner.config.gamma, batch["terminated"])
+            batch["reward"] = (batch["reward"] + term).astype(np.float32)
         return self.learner.update(batch)
 
     def act(self, obs: dict, explore: bool = False) -> np.ndarray:

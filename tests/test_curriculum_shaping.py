@@ -125,3 +125,47 @@ def test_paper_shaping_does_not_telescope_and_rewards_lingering():
     linger = np.concatenate([direct, np.zeros((10, 2))])
     tot = {name: paper_shaping(negative_distance(tr[1:], goal), phi0).sum() for name, tr in (("d", direct), ("l", linger))}
     assert tot["l"] > tot["d"]  # the bonus is paid again at every step near the goal
+
+
+def test_flat_agent_adds_ng_shaping_against_each_rows_goal(monkeypatch):
+    """sac-her with ``shaping=ng``: every sampled reward gets gamma * Phi(s') - Phi(s) for the row's (relabelled) goal."""
+    import numpy as np
+
+    from hrl_edu import her, shaping, train
+    from hrl_edu.sac import SAC, SACConfig
+
+    env = train.make_env("hrl_edu/PointReach-v0")
+    loop = train.OffPolicyConfig(batch_size=64, learning_starts=0, shaping="ng", potential_scale=0.05)
+    agent = train.FlatAgent(env, SAC, SACConfig(hidden=(16, 16), gamma=0.9), loop, seed=0)
+    rng = np.random.default_rng(0)
+    for ep in range(3):  # a few random episodes into the buffer, no updates
+        obs, _ = env.reset(seed=ep)
+        done = False
+        while not done:
+            a = rng.uniform(-1, 1, 2).astype(np.float32)
+            nxt, r, term, trunc, _ = env.step(a)
+            agent.buffer.add({"obs": obs["observation"], "achieved_goal": obs["achieved_goal"],
+                              "desired_goal": obs["desired_goal"], "action": a, "reward": r,
+                              "next_obs": nxt["observation"], "next_achieved_goal": nxt["achieved_goal"],
+                              "terminated": float(term)})
+            obs, done = nxt, term or trunc
+        agent.buffer.end_episode()
+    sampled, seen = {}, {}
+    real = her.sample_her_batch
+
+    def spy(*args, **kwargs):
+        out = real(*args, **kwargs)
+        sampled.update({k: np.array(v, copy=True) for k, v in out.items()})
+        return out
+
+    monkeypatch.setattr(her, "sample_her_batch", spy)
+    monkeypatch.setattr(agent.learner, "update", lambda batch: seen.update(batch) or {})
+    agent.update()
+    assert sampled["her_mask"].any() and (~sampled["her_mask"]).any()
+    phi = shaping.negative_distance(sampled["achieved_goal"], sampled["goal"], 0.05)
+    phi_next = shaping.negative_distance(sampled["next_achieved_goal"], sampled["goal"], 0.05)
+    want = sampled["reward"] + 0.9 * (1 - sampled["terminated"]) * phi_next - phi  # the learner's gamma
+    np.testing.assert_allclose(seen["reward"], want, rtol=1e-5, atol=1e-5)
+    assert not np.allclose(seen["reward"], sampled["reward"])  # the term is there
+    assert "achieved_goal" not in seen and "next_achieved_goal" not in seen  # the learner gets its usual batch
+    env.close()

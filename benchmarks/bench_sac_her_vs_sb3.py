@@ -38,6 +38,7 @@ import argparse
 import concurrent.futures as cf
 import csv
 import datetime as _dt
+import functools
 import json
 import multiprocessing as mp
 import os
@@ -81,12 +82,17 @@ MATCHED = {
     "autotune": True,
     "target_entropy": None,  # both: -dim(A)
     "sb3_inputs": "dict",  # SB3 only: "dict" = MultiInputPolicy's flattened dict; "obs+goal" = hrl-edu's inputs
+    "defaults": "matched",  # "own": each library at its own defaults (the fields above are then not passed)
 }
-HRL_EDU_FIELDS = [k for k in MATCHED if k != "sb3_inputs"]
+HRL_EDU_FIELDS = [k for k in MATCHED if k not in ("sb3_inputs", "defaults")]
 EVAL_SEED = 10_000
 EVAL_EPISODES = 20
 #: hrl-edu's env steps/s over SB3's at these matched settings that the package aims for
 SPEED_TARGET = 2.5
+#: ... and with each library at its own defaults (``--defaults own``)
+SPEED_TARGET_OWN = 1.5
+#: with ``--defaults own`` the learning-phase rate counts from here (SB3 starts updating at 100, hrl-edu at 1000)
+OWN_LEARNING_FROM = 1000
 TORCH_THREADS = 1
 
 
@@ -175,7 +181,8 @@ def run_hrl_edu_readable(env_id: str, seed: int, steps: int, eval_every: int, fe
 
 
 def run_hrl_edu(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch: bool, matched: dict,
-                fast_update: bool = True) -> dict:
+                fast_update: bool = True, extra: dict | None = None, label: str | None = None) -> dict:
+    """One hrl-edu run: the matched settings (or its own defaults), then ``extra`` (a ``--variant``'s ``--set`` pairs)."""
     MATCHED.update(matched)  # a spawned process re-imports this module with the defaults
     setup_env(env_id, fetch_patch)
     import torch
@@ -215,7 +222,8 @@ def run_hrl_edu(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch
     train._atomic_torch_save = timed_io(orig_save)
     train._write_metrics = timed_io(orig_write)
 
-    overrides = {k: _fmt(MATCHED[k]) for k in HRL_EDU_FIELDS}
+    overrides = {} if MATCHED["defaults"] == "own" else {k: _fmt(MATCHED[k]) for k in HRL_EDU_FIELDS}
+    overrides.update(extra or {})
     overrides.update(eval_every=str(eval_every), eval_episodes=str(EVAL_EPISODES), eval_seed=str(EVAL_SEED),
                      torch_threads=str(TORCH_THREADS), fast_update=str(fast_update).lower())
     tmp = Path(tempfile.mkdtemp(prefix="bench_hrl_"))
@@ -235,7 +243,7 @@ def run_hrl_edu(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch
         rows.append({"env_steps": n, "success": float(m["eval_success_rate"]), "return": float(m["eval_return"]),
                      "train_s": ts})
     return {
-        "lib": "hrl-edu" if fast_update else READABLE, "env": env_id, "seed": seed, "steps": int(metrics[-1]["env_steps"]),
+        "lib": label or ("hrl-edu" if fast_update else READABLE), "overrides": overrides, "env": env_id, "seed": seed, "steps": int(metrics[-1]["env_steps"]),
         "train_s": train_s, "eval_s": clock["eval"], "io_s": clock["io"], "wall_s": t1 - t0,
         "setup_s": clock["first"] - t0, "rows": rows, "load_before": load0, "load_after": _load(),
         "peak_rss_mb": _peak_rss_mb(),
@@ -280,9 +288,12 @@ def build_sb3(env_id: str, seed: int):
 
     env = gym.make(env_id)
     m = MATCHED
-    policy_kwargs = {"net_arch": list(m["hidden"])}
+    policy_kwargs = {} if m["defaults"] == "own" else {"net_arch": list(m["hidden"])}
     if m.get("sb3_inputs") == "obs+goal":
         policy_kwargs["features_extractor_class"] = _obs_goal_extractor()
+    if m["defaults"] == "own":  # SB3's own defaults; HerReplayBuffer's are future with n_sampled_goal 4
+        return SAC("MultiInputPolicy", env, replay_buffer_class=HerReplayBuffer, policy_kwargs=policy_kwargs or None,
+                   seed=seed, device="cpu", verbose=0)
     model = SAC(
         "MultiInputPolicy",
         env,
@@ -306,7 +317,13 @@ def build_sb3(env_id: str, seed: int):
     return model
 
 
-def run_sb3(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch: bool, matched: dict) -> dict:
+def run_sb3_matched(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch: bool, matched: dict) -> dict:
+    """SB3 at the matched settings inside a ``--defaults own`` run (so that hrl-edu's matched variant has a partner)."""
+    return run_sb3(env_id, seed, steps, eval_every, fetch_patch, {**matched, "defaults": "matched"}, label=SB3_MATCHED)
+
+
+def run_sb3(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch: bool, matched: dict,
+            label: str = "SB3") -> dict:
     MATCHED.update(matched)
     setup_env(env_id, fetch_patch)
     import gymnasium as gym
@@ -348,7 +365,9 @@ def run_sb3(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch: bo
     t1 = time.perf_counter()
     eval_env.close()
     return {
-        "lib": "SB3", "env": env_id, "seed": seed, "steps": int(model.num_timesteps),
+        "lib": label, "env": env_id, "seed": seed, "steps": int(model.num_timesteps),
+        "settings": {"net_arch": model.policy.net_args["net_arch"], "learning_starts": model.learning_starts,
+                     "lr": model.learning_rate, "gamma": model.gamma, "batch_size": model.batch_size, "tau": model.tau},
         "train_s": cb.t_end - cb.t_start - cb.eval_s, "eval_s": cb.eval_s, "io_s": 0.0, "wall_s": t1 - t0,
         "setup_s": cb.t_start - t0, "rows": cb.rows, "load_before": load0, "load_after": _load(),
         "peak_rss_mb": _peak_rss_mb(),
@@ -356,6 +375,7 @@ def run_sb3(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch: bo
 
 
 READABLE = "hrl-edu readable"
+SB3_MATCHED = "SB3 matched"
 #: hrl-edu (fast_update, its default), hrl-edu with fast_update=false (the tutorials' code), SB3
 WORKERS = {"hrl-edu": run_hrl_edu, READABLE: run_hrl_edu_readable, "SB3": run_sb3}
 
@@ -522,6 +542,85 @@ def _learning_rate(run: dict, learning_starts: int) -> float:
     return steps / secs if steps > 0 and secs > 0 else float("nan")
 
 
+def _success_at(runs: list[dict], steps: list[int]) -> list[list[float]]:
+    """Per evaluation step, the success of each run (runs in seed order)."""
+    return [[next(r["success"] for r in run["rows"] if r["env_steps"] == n) for run in runs] for n in steps]
+
+
+def _compare(a_runs: list[dict], b_runs: list[dict]) -> dict:
+    """Greedy success of a against b at their common evaluations: final and mean over evaluations, with the
+    difference, the pooled sd (the target's rule: difference >= -pooled sd) and a Welch 95 % interval."""
+    from hrl_edu.report import verdict, welch_diff_ci
+
+    steps = sorted(set.intersection(*(set(r["env_steps"] for r in run["rows"]) for run in a_runs + b_runs)))
+    sa, sb = _success_at(a_runs, steps), _success_at(b_runs, steps)
+    out = {"steps": steps}
+    for key, xa, xb in (("final", sa[-1], sb[-1]),
+                        ("mean_over_evals", [float(np.mean(c)) for c in zip(*sa, strict=True)],
+                         [float(np.mean(c)) for c in zip(*sb, strict=True)])):
+        (ma, sda), (mb, sdb) = _ms(xa), _ms(xb)
+        pooled = float(np.sqrt((sda ** 2 + sdb ** 2) / 2))
+        ci = welch_diff_ci(xa, xb)
+        out[key] = {"a": (ma, sda), "b": (mb, sdb), "diff": ma - mb, "pooled_sd": pooled,
+                    "pass": ma - mb >= -pooled, "welch95": ci, "verdict": verdict(ci)}
+    return out
+
+
+def summarise_variants(runs: list[dict], variants: list[str], learning_starts: int) -> dict:
+    """Each ``--variant`` against the base hrl-edu run and SB3 of the same seeds: speed ratios per seed, success."""
+    refs = ["hrl-edu", "SB3", SB3_MATCHED]
+    by = {lib: [r for r in runs if r["lib"] == lib] for lib in [*refs, *variants]}
+    out = {}
+    for v in variants:
+        d = {"overrides": by[v][0]["overrides"]}
+        for ref in refs:
+            if not by[ref]:
+                continue
+            d[f"ratio_vs_{ref}"] = _ms([a["steps"] / a["train_s"] / (b["steps"] / b["train_s"])
+                                        for a, b in zip(by[v], by[ref], strict=True)])
+            d[f"success_vs_{ref}"] = _compare(by[v], by[ref])
+        d["steps_per_s"] = _ms([r["steps"] / r["train_s"] for r in by[v]])
+        d["learning_phase_steps_per_s"] = _ms([_learning_rate(r, learning_starts) for r in by[v]])
+        d["peak_rss_mb"] = _ms([r["peak_rss_mb"] for r in by[v]])
+        d["success"] = [{"env_steps": n, "seeds": x} for n, x in
+                        zip(d["success_vs_SB3"]["steps"], _success_at(by[v], d["success_vs_SB3"]["steps"]), strict=True)]
+        out[v] = d
+    return out
+
+
+def print_variants(vs: dict) -> str:
+    lines = ["Variants of hrl-edu (the base run's settings, then the variant's --set pairs), per seed against the base",
+             "hrl-edu run and SB3 of the same seed. Success: final evaluation and mean over evaluations, difference with",
+             "the pooled sd and Welch's 95 % interval.", "",
+             "| variant | env steps/s | / hrl-edu base | / SB3 | / SB3 matched | final success | - base [Welch 95 %] "
+             "| - SB3 (pooled sd) | - SB3 matched (pooled sd) | mean over evals | - base [Welch 95 %] | - SB3 (pooled sd) "
+             "| - SB3 matched (pooled sd) | peak RSS MB |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for v, d in vs.items():
+        cells = [v, f"{d['steps_per_s'][0]:.0f} ± {d['steps_per_s'][1]:.0f}"]
+        for ref in ("hrl-edu", "SB3", SB3_MATCHED):
+            r = d.get(f"ratio_vs_{ref}")
+            cells.append(f"{r[0]:.2f}x ± {r[1]:.2f}" if r else "-")
+        for key in ("final", "mean_over_evals"):
+            b, sb = d.get("success_vs_hrl-edu", {}).get(key), d["success_vs_SB3"][key]
+            sm = d.get(f"success_vs_{SB3_MATCHED}", {}).get(key)
+            cells.append(f"{sb['a'][0]:.2f} ± {sb['a'][1]:.2f}")
+            cells.append(f"{b['diff']:+.2f} [{b['welch95'][0]:+.2f}, {b['welch95'][1]:+.2f}] {b['verdict']}" if b else "-")
+            for c in (sb, sm):
+                cells.append(f"{c['diff']:+.2f} ({c['pooled_sd']:.2f}) {'pass' if c['pass'] else 'FAIL'}" if c else "-")
+        cells.append(f"{d['peak_rss_mb'][0]:.0f}")
+        lines.append("| " + " | ".join(cells) + " |")
+    lines.append("")
+    for v, d in vs.items():
+        own = ("eval_every", "eval_episodes", "eval_seed", "torch_threads", "fast_update")
+        lines.append(f"{v}: --set {' '.join(f'{k}={x}' for k, x in d['overrides'].items() if k not in own)}")
+        lines.append("  per evaluation (seeds): " + "; ".join(
+            f"{row['env_steps']}: {' '.join(f'{x:.2f}' for x in row['seeds'])}" for row in d["success"]))
+    text = "\n".join(lines)
+    print(text, flush=True)
+    return text
+
+
 def summarise(env_id: str, runs: list[dict], learning_starts: int) -> dict:
     libs = [lib for lib in WORKERS if any(r["lib"] == lib for r in runs)]
     by = {lib: [r for r in runs if r["lib"] == lib] for lib in libs}
@@ -575,7 +674,12 @@ def summarise(env_id: str, runs: list[dict], learning_starts: int) -> dict:
             "mean_over_evals_diff": float(np.mean(auc_h) - np.mean(auc_s)), "mean_over_evals_pooled_sd": pooled_auc,
             "mean_over_evals_pass": float(np.mean(auc_h) - np.mean(auc_s)) >= -pooled_auc,
         }
-    out["target_speed"] = {"ratio": out["ratio_steps_per_s"][0], "pass": out["ratio_steps_per_s"][0] >= SPEED_TARGET}
+        cmp = _compare(by["hrl-edu"], by["SB3"])
+        out["target_success"].update(final_welch95=cmp["final"]["welch95"],
+                                     mean_over_evals_welch95=cmp["mean_over_evals"]["welch95"])
+    target = SPEED_TARGET_OWN if MATCHED["defaults"] == "own" else SPEED_TARGET
+    out["target_speed"] = {"ratio": out["ratio_steps_per_s"][0], "target": target,
+                           "pass": out["ratio_steps_per_s"][0] >= target}
     return out
 
 
@@ -631,10 +735,12 @@ def print_summary(summary: dict, header: str) -> str:
             f"{ts['final_diff']:+.2f} vs -{ts['final_pooled_sd']:.2f} -> {'PASS' if ts['final_pass'] else 'FAIL'}; "
             f"mean over all evals {ts['mean_over_evals_hrl_edu'][0]:.2f} vs {ts['mean_over_evals_sb3'][0]:.2f} "
             f"({ts['mean_over_evals_diff']:+.2f} vs -{ts['mean_over_evals_pooled_sd']:.2f}) -> "
-            f"{'PASS' if ts['mean_over_evals_pass'] else 'FAIL'}"
+            f"{'PASS' if ts['mean_over_evals_pass'] else 'FAIL'}; Welch 95 % of the difference: final "
+            f"[{ts['final_welch95'][0]:+.2f}, {ts['final_welch95'][1]:+.2f}], mean over evals "
+            f"[{ts['mean_over_evals_welch95'][0]:+.2f}, {ts['mean_over_evals_welch95'][1]:+.2f}]"
         )
     lines.append(
-        f"Target 'at least {SPEED_TARGET}x SB3 env steps/s': {tv['ratio']:.2f}x -> {'PASS' if tv['pass'] else 'FAIL'}"
+        f"Target 'at least {tv['target']}x SB3 env steps/s': {tv['ratio']:.2f}x -> {'PASS' if tv['pass'] else 'FAIL'}"
     )
     text = "\n".join(lines)
     print(text, flush=True)
@@ -689,6 +795,28 @@ Not matched (implementation choices of each library, kept as they are):
   hrl-edu steps the gym env directly and samples from the contiguous valid arc. These are part of what is measured."""
 
 
+OWN_NOTES = """Own defaults (--defaults own): each library as a user gets it, nothing matched but the env, the seeds, one torch
+thread and the evaluation (every N env steps, the same 20 seeded greedy episodes for both).
+- hrl-edu: `hrl-edu train sac-her` defaults: {hrl}
+- SB3: SAC("MultiInputPolicy", env, replay_buffer_class=HerReplayBuffer) defaults (HER future, n_sampled_goal 4): {sb3}
+The learning-phase rate counts from step 1000 for both (SB3 updates from step 100)."""
+
+
+def _hrl_edu_defaults() -> dict:
+    """The sac-her defaults a user gets (the fields that the matched mode sets)."""
+    import dataclasses
+
+    import hrl_edu.envs  # noqa: F401
+    from hrl_edu import train
+
+    env = train.make_env("hrl_edu/PointReach-v0")
+    sections = train._algo("sac-her").defaults(env, None)
+    env.close()
+    flat = {**dataclasses.asdict(sections["loop"]), **dataclasses.asdict(sections["sac"])}
+    return {k: flat[k] for k in ("hidden", "batch_size", "learning_starts", "lr", "gamma", "tau", "final_init")
+            if k in flat}
+
+
 # -------------------------------------------------------------------------------------------------
 # Main
 # -------------------------------------------------------------------------------------------------
@@ -728,6 +856,14 @@ def main(argv=None) -> int:
                         "or obs+goal (a features extractor giving [observation, desired_goal], exactly hrl-edu's inputs)")
     p.add_argument("--libs", default=",".join(WORKERS),
                    help=f"comma list of {list(WORKERS)} (default all three; ratios to SB3 need hrl-edu and SB3)")
+    p.add_argument("--defaults", choices=["matched", "own"], default="matched",
+                   help="matched (the settings above, both libraries) or own (each library at its own defaults: "
+                        "hrl-edu's SACConfig/OffPolicyConfig, SB3's SAC with HerReplayBuffer; --hidden is then ignored)")
+    p.add_argument("--variant", action="append", default=[], metavar="NAME:KEY=VALUE[,KEY=VALUE...]",
+                   help="an extra hrl-edu run per seed: the base settings plus these --set pairs (repeatable), e.g. "
+                        "'ls100:learning_starts=100' or 'w64:hidden=64;64' (';' separates list items)")
+    p.add_argument("--sb3-matched", action="store_true",
+                   help="with --defaults own: also run SB3 at the matched settings (a partner for a matched hrl-edu variant)")
     p.add_argument("--quick", action="store_true", help="tiny smoke check: 1500 steps, 1 seed, eval every 500")
     p.add_argument("--profile", action="store_true", help="only profile one env step of each library (no comparison)")
     p.add_argument("--profile-steps", type=int, default=2000, help="learning-phase env steps profiled")
@@ -737,9 +873,27 @@ def main(argv=None) -> int:
 
     MATCHED["hidden"] = tuple(int(x) for x in a.hidden.split(","))
     MATCHED["sb3_inputs"] = a.sb3_inputs
+    MATCHED["defaults"] = a.defaults
     libs = [x.strip() for x in a.libs.split(",") if x.strip()]
     if not libs or set(libs) - set(WORKERS):
         p.error(f"--libs {a.libs}: allowed {', '.join(WORKERS)}")
+    if a.profile and a.defaults == "own":
+        p.error("--profile runs the matched settings only")
+    variants: dict[str, dict[str, str]] = {}
+    for text in a.variant:
+        vname, _, pairs = text.partition(":")
+        kv = [x.partition("=") for x in pairs.split(",") if x.strip()]
+        if not vname or vname in WORKERS or vname in variants or not kv or any(not k or not eq for k, eq, _ in kv):
+            p.error(f"--variant {text!r}: expected a new NAME:KEY=VALUE[,KEY=VALUE...]")
+        variants[vname] = {k.strip(): v.strip().replace(";", ",") for k, _, v in kv}
+    if variants and "hrl-edu" not in libs:
+        p.error("--variant needs the base hrl-edu run in --libs (variants are compared with it per seed)")
+    workers = {**{lib: WORKERS[lib] for lib in WORKERS if lib in libs},
+               **({SB3_MATCHED: run_sb3_matched} if a.sb3_matched else {}),
+               **{v: functools.partial(run_hrl_edu, extra=kv, label=v) for v, kv in variants.items()}}
+    if a.sb3_matched and a.defaults != "own":
+        p.error("--sb3-matched only adds to --defaults own (the matched SB3 run is the default otherwise)")
+    learning_from = OWN_LEARNING_FROM if a.defaults == "own" else MATCHED["learning_starts"]
     if a.quick:
         a.seeds = a.seeds if a.seeds != "3" else "1"
     seeds = _seeds(a.seeds)
@@ -774,6 +928,7 @@ def main(argv=None) -> int:
                                                "gymnasium-robotics")},
         "fetch": fetch_msg, "fetch_patched": fetch_patched,
         "matched": {k: (list(v) if isinstance(v, tuple) else v) for k, v in MATCHED.items()},
+        "defaults": a.defaults, "variants": variants,
         "eval": {"episodes": EVAL_EPISODES, "seed": EVAL_SEED}, "torch_threads": TORCH_THREADS,
     }
     print(f"commit {commit}{' (working tree has changes: ' + ', '.join(meta['dirty_files']) + ')' if dirty not in ('', 'unknown') else ''}")
@@ -813,21 +968,26 @@ def main(argv=None) -> int:
         print(f"wrote {path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}")
         return 0
 
-    all_runs, summaries, texts = [], {}, []
+    all_runs, summaries, texts, partials = [], {}, [], []
     for env_id in envs:
         steps, every = (QUICK_BUDGET if a.quick else DEFAULT_BUDGET)[env_id]
         steps = a.steps if a.steps is not None else steps
         every = a.eval_every if a.eval_every is not None else every
         short = env_id.split("/")[-1]
-        print(f"\n== {short}: {steps} env steps x seeds {seeds}, hidden {_fmt(MATCHED['hidden'])}, eval every {every} "
+        what = "each library at its own defaults" if a.defaults == "own" else f"hidden {_fmt(MATCHED['hidden'])}"
+        print(f"\n== {short}: {steps} env steps x seeds {seeds}, {what}, eval every {every} "
               f"steps on {EVAL_EPISODES} fixed episodes", flush=True)
+        partial = out_dir / f"sac_her_vs_sb3_{short}_{stamp}_runs.jsonl"  # each run as it ends: a cut-off run keeps them
         runs = []
+        partials.append(partial)
         for i, seed in enumerate(seeds):
-            order = [x for x in WORKERS if x in libs]
+            order = list(workers)
             order = order[i % len(order):] + order[:i % len(order)]  # rotate the order by seed
             for lib in order:
-                r = _in_fresh_process(WORKERS[lib], env_id, seed, steps, every, fetch_patched, dict(MATCHED))
+                r = _in_fresh_process(workers[lib], env_id, seed, steps, every, fetch_patched, dict(MATCHED))
                 runs.append(r)
+                with partial.open("a") as fh:
+                    fh.write(json.dumps(r, default=str) + "\n")
                 print(f"  {lib:16s} seed {seed}: {r['steps']} steps, {r['steps'] / r['train_s']:.0f} steps/s, "
                       f"peak RSS {r['peak_rss_mb']:.0f} MB "
                       f"(train {r['train_s']:.1f} s, eval {r['eval_s']:.1f} s, I/O {r['io_s']:.2f} s, wall {r['wall_s']:.1f} s), "
@@ -839,15 +999,22 @@ def main(argv=None) -> int:
                                  "success": _one_lib_table(runs)}
             texts.append(_print_one_lib(summaries[env_id], libs[0], env_id, runs))
             continue
-        summ = summarise(env_id, runs, MATCHED["learning_starts"])
+        summ = summarise(env_id, runs, learning_from)
         summ.update(steps=steps, eval_every=every, seeds=seeds)
         summaries[env_id] = summ
-        header = (f"== {short}: {steps} env steps x {len(seeds)} seeds {seeds}, hidden {_fmt(MATCHED['hidden'])}, "
+        header = (f"== {short}: {steps} env steps x {len(seeds)} seeds {seeds}, {what}, "
                   f"eval every {every} steps, SB3 inputs {MATCHED['sb3_inputs']}" + (" [FetchReach ran with the in-script int patch]" if env_id == FETCH and fetch_patched else ""))
         print()
         texts.append(print_summary(summ, header))
+        if variants:
+            summ["variants"] = summarise_variants(runs, list(variants), learning_from)
+            print()
+            texts.append(print_variants(summ["variants"]))
     notes = NOTES.format(inputs=INPUTS_NOTE[MATCHED["sb3_inputs"]], hidden=_fmt(MATCHED["hidden"]), ls=MATCHED["learning_starts"], lr=MATCHED["lr"],
                          gamma=MATCHED["gamma"], tau=MATCHED["tau"], ev="N")
+    if a.defaults == "own":
+        notes = OWN_NOTES.format(hrl=_hrl_edu_defaults(),
+                                 sb3=next((r["settings"] for r in all_runs if r["lib"] == "SB3"), "not run"))
     print("\nNotes\n" + notes)
     meta["load_avg_end"] = _load()
     print(f"\nload average at the end {meta['load_avg_end']}")
@@ -855,6 +1022,8 @@ def main(argv=None) -> int:
     tag = "_".join(e.split("/")[-1] for e in envs) + ("_quick" if a.quick else "")
     tag += "" if MATCHED["sb3_inputs"] == "dict" else "_sb3-obs+goal"
     tag += "" if len(libs) == len(WORKERS) else "_" + "+".join(x.replace(" ", "-") for x in libs)
+    tag += "_own-defaults" if a.defaults == "own" else ""
+    tag += "_variants" if variants else ""
     jpath, cpath = out_dir / f"sac_her_vs_sb3_{tag}_{stamp}.json", out_dir / f"sac_her_vs_sb3_{tag}_{stamp}.csv"
     jpath.write_text(json.dumps({**meta, "summaries": summaries, "runs": all_runs, "tables": texts, "notes": notes},
                                 indent=2, default=str))
@@ -872,6 +1041,8 @@ def main(argv=None) -> int:
                             round(row["train_s"], 3), r["steps"], round(r["train_s"], 3), round(r["eval_s"], 3),
                             round(r["io_s"], 3), round(r["wall_s"], 3), round(r["steps"] / r["train_s"], 1),
                             r["load_before"][0], r["load_after"][0], round(r["peak_rss_mb"], 1)])
+    for pth in partials:  # the full results are written
+        pth.unlink(missing_ok=True)
     for pth in (jpath, cpath):
         print(f"wrote {pth.relative_to(ROOT) if pth.is_relative_to(ROOT) else pth}")
     if fetch_ok and FETCH not in envs:

@@ -65,6 +65,15 @@ def mlp(
     return nn.Sequential(*layers)
 
 
+def reinit_last(layer: nn.Linear, scale: float | None) -> None:
+    """Re-draw a last layer: U(-scale, scale), or PyTorch's default Linear init when ``scale`` is None."""
+    if scale is None:
+        layer.reset_parameters()
+    else:
+        nn.init.uniform_(layer.weight, -scale, scale)
+        nn.init.uniform_(layer.bias, -scale, scale)
+
+
 def check_bounds(low, high) -> tuple[np.ndarray, np.ndarray]:
     """Validate an action box; return ``(low, high)`` as float32 vectors.
 

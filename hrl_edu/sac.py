@@ -64,6 +64,7 @@ from torch import nn
 
 from hrl_edu.ddpg import td_target
 from hrl_edu.nets import (
+    FINAL_INIT,
     Critic,
     DiscreteCritic,
     InputNorm,
@@ -74,6 +75,7 @@ from hrl_edu.nets import (
     mlp,
     obs_goal_arrays,
     polyak_update,
+    reinit_last,
 )
 
 
@@ -113,6 +115,9 @@ class SACConfig:
     """Lower clamp of the policy's log std (Spinning Up)."""
     log_std_max: float = 2.0
     """Upper clamp of the policy's log std (Spinning Up)."""
+    final_init: float | None = FINAL_INIT
+    """Last layers of the actor and critics start at U(-final_init, final_init); ``None`` keeps PyTorch's
+    default for a Linear layer, U(+-1/sqrt(fan_in)) (SB3's init)."""
     fast_update: bool = True
     """Run :class:`hrl_edu.fast_update.FastSAC`: the readable :meth:`SAC.update`'s operations, in its order,
     without the per-operation overhead around them (module calls, ``requires_grad_`` toggles, the optimiser's
@@ -129,6 +134,8 @@ class SACConfig:
             raise ValueError(f"alpha_init must be > 0; got {self.alpha_init}")
         if self.clip_target and self.q_bound is None:
             raise ValueError("clip_target=True needs q_bound (the target is clipped to [-q_bound, 0])")
+        if self.final_init is not None and not self.final_init > 0:
+            raise ValueError(f"final_init must be > 0 or None (PyTorch's default init); got {self.final_init}")
 
 
 class SAC:
@@ -167,6 +174,9 @@ class SAC:
             critic_args = (obs_dim, goal_dim, self.act_dim, cfg.hidden, cfg.q_bound, cfg.q_init, cfg.q_slack, self.norm)
             self.q1 = Critic(*critic_args)
             self.q2 = Critic(*critic_args)
+            if cfg.final_init != FINAL_INIT:  # drawn after the default init, so the default's weights do not move
+                for net in (self.actor, self.q1, self.q2):
+                    reinit_last(net.net[-1], cfg.final_init)
         self.actor.to(self.device)
         self.critics = nn.ModuleList([self.q1, self.q2]).to(self.device)
         self.critics_target = copy.deepcopy(self.critics).requires_grad_(False)

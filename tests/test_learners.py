@@ -230,6 +230,17 @@ def test_different_seeds_give_different_networks():
     assert not np.allclose(*(a.act(obs, goal, explore=False) for a in learners))
 
 
+def test_sac_final_init_scales_only_the_last_layers():
+    small, default = make_sac(), make_sac(final_init=None)
+    for name in ("actor", "q1", "q2"):
+        a, b = getattr(small, name).net, getattr(default, name).net
+        assert torch.equal(a[0].weight, b[0].weight)  # the hidden layers are drawn first, unchanged
+        assert a[-1].weight.abs().max() <= 3e-3 < b[-1].weight.abs().max() <= 1 / math.sqrt(SMALL[-1])
+    assert make_sac(final_init=0.1).q1.net[-1].weight.abs().max() > 3e-3
+    with pytest.raises(ValueError, match="final_init"):
+        SACConfig(final_init=0.0)
+
+
 def test_building_a_learner_leaves_the_global_torch_rng_alone():
     torch.manual_seed(123)
     expected = torch.rand(3)

@@ -864,6 +864,9 @@ def main(argv=None) -> int:
                         "'ls100:learning_starts=100' or 'w64:hidden=64;64' (';' separates list items)")
     p.add_argument("--sb3-matched", action="store_true",
                    help="with --defaults own: also run SB3 at the matched settings (a partner for a matched hrl-edu variant)")
+    p.add_argument("--from-runs", metavar="JSONL",
+                   help="train nothing: summarise the runs an interrupted invocation kept (its *_runs.jsonl), over the "
+                        "seeds where every library and variant finished; give the same other options")
     p.add_argument("--quick", action="store_true", help="tiny smoke check: 1500 steps, 1 seed, eval every 500")
     p.add_argument("--profile", action="store_true", help="only profile one env step of each library (no comparison)")
     p.add_argument("--profile-steps", type=int, default=2000, help="learning-phase env steps profiled")
@@ -979,8 +982,14 @@ def main(argv=None) -> int:
               f"steps on {EVAL_EPISODES} fixed episodes", flush=True)
         partial = out_dir / f"sac_her_vs_sb3_{short}_{stamp}_runs.jsonl"  # each run as it ends: a cut-off run keeps them
         runs = []
+        if a.from_runs:
+            kept = [r for r in map(json.loads, Path(a.from_runs).read_text().splitlines()) if r["env"] == env_id]
+            seeds = [sd for sd in seeds if {r["lib"] for r in kept if r["seed"] == sd} >= set(workers)]
+            runs = [r for sd in seeds for r in kept if r["seed"] == sd and r["lib"] in workers]
+            meta["from_runs"] = {"file": _rel(a.from_runs), "complete_seeds": seeds}
+            print(f"  from {a.from_runs}: seeds {seeds} complete for every library", flush=True)
         partials.append(partial)
-        for i, seed in enumerate(seeds):
+        for i, seed in enumerate([] if a.from_runs else seeds):
             order = list(workers)
             order = order[i % len(order):] + order[:i % len(order)]  # rotate the order by seed
             for lib in order:

@@ -837,6 +837,12 @@ def _rel(path: str) -> str:
         return path
 
 
+def _python() -> str:
+    """The interpreter as a project-relative name (``.venv/bin/python``), not the machine's path to it."""
+    exe = sys.executable
+    return exe[exe.index(".venv"):] if ".venv" in exe else _rel(exe)
+
+
 def _seeds(text: str) -> list[int]:
     if "," in text:
         return [int(x) for x in text.split(",") if x.strip()]
@@ -920,7 +926,7 @@ def main(argv=None) -> int:
 
     diff_sha = hashlib.sha1(_git("diff", "HEAD", "--", "hrl_edu").encode()).hexdigest()[:12]
     meta = {
-        "command": " ".join([f"nice -n {os.nice(0)}" if os.nice(0) else "", _rel(sys.executable), *sys.argv]).strip(),
+        "command": " ".join([f"nice -n {os.nice(0)}" if os.nice(0) else "", _python(), *sys.argv]).strip(),
         "commit": commit, "dirty_files": [ln.strip() for ln in dirty.splitlines()] if dirty != "unknown" else dirty,
         "hrl_edu_diff_sha1": diff_sha,
         "date": _dt.datetime.now().astimezone().isoformat(timespec="seconds"),

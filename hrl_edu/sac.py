@@ -84,7 +84,10 @@ class SACConfig:
     """Hyperparameters of :class:`SAC` (widths and rates as in Scilab-RL's SAC+HER, gamma as in HER)."""
 
     hidden: tuple[int, ...] = (256, 256, 256)
-    """Hidden layer widths of the actor and of each critic."""
+    """Hidden layer widths of the actor and of each critic. Measured for flat SAC+HER on PointReach-v0 (6 seeds,
+    4000 env steps, ``benchmarks/README.md``): 64,64 ran 5.5x the env steps/s of 256,256,256 and ended higher
+    (greedy success 0.93 vs 0.80, Welch 95 % of the difference [+0.07, +0.20]); kept until FetchReach-v4, where
+    the HER paper uses 3 x 256, is measured the same way."""
     lr: float = 1e-3
     """Adam learning rate of the actor, the critics and log_alpha."""
     gamma: float = 0.95
@@ -117,7 +120,8 @@ class SACConfig:
     """Upper clamp of the policy's log std (Spinning Up)."""
     final_init: float | None = FINAL_INIT
     """Last layers of the actor and critics start at U(-final_init, final_init); ``None`` keeps PyTorch's
-    default for a Linear layer, U(+-1/sqrt(fan_in)) (SB3's init)."""
+    default for a Linear layer, U(+-1/sqrt(fan_in)) (SB3's init). On PointReach-v0 (6 seeds, 64,64) the two
+    gave the same success (final -0.01, Welch 95 % [-0.08, +0.06]): the DDPG paper's small init stays."""
     fast_update: bool = True
     """Run :class:`hrl_edu.fast_update.FastSAC`: the readable :meth:`SAC.update`'s operations, in its order,
     without the per-operation overhead around them (module calls, ``requires_grad_`` toggles, the optimiser's

@@ -102,7 +102,10 @@ class OffPolicyConfig:
     batch_size: int = 256
     """Transitions per gradient step."""
     learning_starts: int = 1_000
-    """Env steps of uniform random actions before the first update."""
+    """Env steps of uniform random actions before the first update. SAC+HER on PointReach-v0 (6 seeds, 64,64)
+    with SB3's 100 learned sooner (mean greedy success over the evaluations at 1k-4k steps 0.62 vs 0.43, Welch
+    95 % of the difference [+0.11, +0.26]; at 4k 0.97 vs 0.93, inconclusive); kept at 1000 until FetchReach-v4
+    is measured the same way."""
     train_freq: int = 1
     """Do ``gradient_steps`` updates every this many env steps."""
     gradient_steps: int = 1

@@ -28,7 +28,7 @@ from collections.abc import Callable
 import gymnasium as gym
 import numpy as np
 
-__all__ = ["cos_to_goal", "greedy_trace", "summarise", "walk_summary"]
+__all__ = ["cos_to_goal", "greedy_trace", "segment_crosses_box", "summarise", "walk_summary"]
 
 
 def greedy_trace(agent, env: gym.Env, seed: int | None = None,
@@ -133,11 +133,30 @@ def cos_to_goal(episodes: list[dict], dims=slice(0, 2)) -> list[float]:
     return cos
 
 
+def segment_crosses_box(p, q, box, margin: float = 0.0) -> bool:
+    """Does the straight segment p -> q (x, y) pass through the axis-aligned box ``(cx, cy, hx, hy)`` grown by
+    ``margin`` on every side? (Liang-Barsky clipping; a segment inside the box counts.)"""
+    (px, py), (qx, qy) = np.asarray(p, np.float64)[:2], np.asarray(q, np.float64)[:2]
+    cx, cy, hx, hy = box
+    lo_t, hi_t = 0.0, 1.0
+    for d, start, lo, hi in ((qx - px, px, cx - hx - margin, cx + hx + margin),
+                             (qy - py, py, cy - hy - margin, cy + hy + margin)):
+        if abs(d) < 1e-12:
+            if start < lo or start > hi:
+                return False
+            continue
+        t0, t1 = (lo - start) / d, (hi - start) / d
+        lo_t, hi_t = max(lo_t, min(t0, t1)), min(hi_t, max(t0, t1))
+        if lo_t > hi_t:
+            return False
+    return True
+
+
 def _quadrant(p) -> tuple[bool, bool]:
     return bool(p[0] > 0), bool(p[1] > 0)
 
 
-def walk_summary(episodes: list[dict], dims=slice(0, 2)) -> dict:
+def walk_summary(episodes: list[dict], dims=slice(0, 2), walls=None, margin: float = 0.3) -> dict:
     """Where traced episodes went, in the coordinates ``dims`` of the subgoal (default the first two: x, y).
 
     To tell a slow level 0 from a top level that does not steer: ``moved`` (per attempt) and ``attempts`` (per
@@ -148,6 +167,11 @@ def walk_summary(episodes: list[dict], dims=slice(0, 2)) -> dict:
     end in the goal's quadrant around the origin (the goal's room, in a four-rooms arena centred there), also for
     episodes that start one quadrant away (``_adjacent``) and diagonally opposite (``_diagonal``; None when there
     is no such episode). A bound well above start_to_goal with little progress: the ant walks, nobody steers it.
+
+    With ``walls`` (boxes ``(cx, cy, hx, hy)`` in x, y) also ``blocked``: the share of attempts whose straight line
+    from start to subgoal crosses a wall grown by ``margin`` (the body's half-width), and the hit rate of level 0 on
+    blocked and on clear attempts (``hit_rate_blocked``, ``hit_rate_clear``; None without such attempts). A low hit
+    rate on blocked attempts only says the top level sends the ant into walls, not that level 0 walks badly.
     """
     if not episodes:
         raise ValueError("walk_summary needs at least one traced episode")
@@ -163,6 +187,15 @@ def walk_summary(episodes: list[dict], dims=slice(0, 2)) -> dict:
         return float(home[mask].mean()) if mask.any() else None
 
     cos = cos_to_goal(episodes, dims)
+    extra = {}
+    if walls is not None:
+        att = [a for ep in episodes for a in ep["attempts"]]
+        blocked = np.array([any(segment_crosses_box(a["start"][dims], a["subgoal"][dims], w, margin) for w in walls)
+                            for a in att])
+        reached = np.array([bool(a["reached"]) for a in att])
+        extra = {"blocked": float(blocked.mean()),
+                 "hit_rate_blocked": float(reached[blocked].mean()) if blocked.any() else None,
+                 "hit_rate_clear": float(reached[~blocked].mean()) if (~blocked).any() else None}
 
     return {
         "episodes": s["episodes"], "success": s["success"], "hit_rate": s["hit_rate"], "attempts": s["attempts"],
@@ -171,4 +204,5 @@ def walk_summary(episodes: list[dict], dims=slice(0, 2)) -> dict:
         "start_to_goal": float(d0.mean()), "end_to_goal": float(d1.mean()), "progress": float((d0 - d1).mean()),
         "ends_in_goal_quadrant": float(home.mean()),
         "ends_in_goal_quadrant_adjacent": share(apart == 1), "ends_in_goal_quadrant_diagonal": share(apart == 2),
+        **extra,
     }

@@ -58,3 +58,19 @@ def test_walk_summary_on_hand_made_paths():
     assert w["cos_to_goal"] == pytest.approx((4 + 1 / np.sqrt(61)) / 8)
     with pytest.raises(ValueError, match="at least one"):
         trace.walk_summary([])
+
+
+def test_segment_crosses_box_and_the_blocked_split():
+    wall = (0.0, 0.0, 0.5, 3.5)  # the four rooms' central vertical wall
+    assert trace.segment_crosses_box([-2, 0], [2, 0], wall)  # straight through it
+    assert not trace.segment_crosses_box([-2, 5], [2, 5], wall)  # through the doorway above it
+    assert trace.segment_crosses_box([-2, 3.7], [2, 3.7], wall, margin=0.3)  # grazes it with the body's width
+    assert not trace.segment_crosses_box([-2, 3.7], [2, 3.7], wall)
+    assert not trace.segment_crosses_box([-3, -1], [-1, 1], wall)  # ends before it
+    assert trace.segment_crosses_box([0.1, 0.1], [0.2, 0.2], wall)  # inside
+    ep = _episode([-2, 0], [[-1, 0], [-1, 5], [1, 5]], [2, 5])
+    ep["attempts"][0]["subgoal"] = np.array([2.0, 0.0])  # sent through the wall, did not get there
+    ep["attempts"][0]["reached"] = False
+    w = trace.walk_summary([ep], walls=[wall])
+    assert w["blocked"] == pytest.approx(1 / 3) and w["hit_rate_blocked"] == 0.0 and w["hit_rate_clear"] == 1.0
+    assert "blocked" not in trace.walk_summary([ep])

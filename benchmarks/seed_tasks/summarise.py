@@ -104,10 +104,12 @@ def walks(sweep: Path) -> list[str]:
              "checkpoint on the 20 evaluation goals. *m/attempt*: how far level 0 moved per subgoal (x, y); "
              "*bound*: attempts x m/attempt, how far an episode walks at that pace; *cos*: whether level 1's subgoals "
              "point at the goal; *progress*: how much closer to the goal the ant ended than it started; *adjacent*, "
-             "*diagonal*: goals one and two doorways away.", "",
+             "*diagonal*: goals one and two doorways away; *behind a wall*: subgoals whose straight line from the "
+             "attempt's start crosses a wall, and level 0's hit rate on those and on the clear ones.", "",
              "| run | env steps | success | subgoals reached | subgoal distance (m) | m/attempt | bound (m) | "
-             "cos(subgoal, goal) | start to goal (m) | progress (m) | ends in the goal's room: all / adjacent / diagonal |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "cos(subgoal, goal) | start to goal (m) | progress (m) | ends in the goal's room: all / adjacent / diagonal | "
+             "behind a wall | reached: behind / clear |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
 
     def pct(x):
         return "-" if x is None else f"{x:.2f}"
@@ -116,7 +118,8 @@ def walks(sweep: Path) -> list[str]:
         lines.append(f"| {name} | {r['env_steps'] / 1000:.0f}k | {r['success']:.2f} | {r['hit_rate']:.2f} | "
                      f"{r['subgoal_distance']:.2f} | {r['moved']:.2f} | {r['bound']:.1f} | {r['cos_to_goal']:+.2f} | "
                      f"{r['start_to_goal']:.1f} | {r['progress']:.1f} | {pct(r['ends_in_goal_quadrant'])} / "
-                     f"{pct(r['ends_in_goal_quadrant_adjacent'])} / {pct(r['ends_in_goal_quadrant_diagonal'])} |")
+                     f"{pct(r['ends_in_goal_quadrant_adjacent'])} / {pct(r['ends_in_goal_quadrant_diagonal'])} | "
+                     f"{pct(r.get('blocked'))} | {pct(r.get('hit_rate_blocked'))} / {pct(r.get('hit_rate_clear'))} |")
     return lines + ["", f"![{sweep.name} walks]({sweep.name}_walks.png)", ""]
 
 

@@ -6,7 +6,9 @@ Success alone says that an episode failed, not where. For each run with a checkp
 goals (seeds eval_seed .. eval_seed + 19, the episodes of the run's own evaluation) through
 :func:`hrl_edu.trace.greedy_trace` and records, per seed: success, the share of subgoals level 0 reached, how far
 level 0 moved per attempt and how far its subgoals were (x, y), how much closer to the goal the ant ended than it
-started, and the share of episodes that ended in the goal's quadrant (its room, in a four-rooms arena). The figure draws each
+started, the share of episodes that ended in the goal's quadrant (its room, in a four-rooms arena), and the share
+of subgoals behind a wall (the straight line from the attempt's start crosses one) with level 0's hit rate on those
+and on the clear ones. The figure draws each
 episode's path (the ends of its attempts) over the arena, green when it reached the goal.
 
 Reading it: an episode of n attempts of d metres each walks about n * d (the *bound*). A bound below the distance to
@@ -28,15 +30,20 @@ ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "data" / "seed_tasks"
 
 
-def _walls(ax, env) -> None:
+def wall_boxes(env) -> list[tuple[float, float, float, float]]:
+    """The arena's walls seen from above: every box geom above the floor, as (cx, cy, hx, hy)."""
     import mujoco
-    from matplotlib.patches import Rectangle
 
     m = env.unwrapped.model
-    for i in range(m.ngeom):
-        if int(m.geom_type[i]) == int(mujoco.mjtGeom.mjGEOM_BOX) and m.geom_pos[i][2] > 0:
-            (x, y, _), (hx, hy, _) = m.geom_pos[i], m.geom_size[i]
-            ax.add_patch(Rectangle((x - hx, y - hy), 2 * hx, 2 * hy, color="0.3"))
+    return [(float(m.geom_pos[i][0]), float(m.geom_pos[i][1]), float(m.geom_size[i][0]), float(m.geom_size[i][1]))
+            for i in range(m.ngeom) if int(m.geom_type[i]) == int(mujoco.mjtGeom.mjGEOM_BOX) and m.geom_pos[i][2] > 0]
+
+
+def _draw(ax, boxes) -> None:
+    from matplotlib.patches import Rectangle
+
+    for cx, cy, hx, hy in boxes:
+        ax.add_patch(Rectangle((cx - hx, cy - hy), 2 * hx, 2 * hy, color="0.3"))
 
 
 def main(argv=None) -> int:
@@ -76,9 +83,10 @@ def main(argv=None) -> int:
         seed0 = run.train_cfg.eval_seed
         eps = [trace.greedy_trace(run.agent, env, seed=seed0 + i) for i in range(args.episodes)]
         steps = int(train.read_metrics(sweep / r["name"])[-1]["env_steps"])
-        stats = {"env_steps": steps, **trace.walk_summary(eps)}
+        boxes = wall_boxes(env)
+        stats = {"env_steps": steps, **trace.walk_summary(eps, walls=boxes)}
         result["runs"][r["name"]] = stats
-        _walls(ax, env)
+        _draw(ax, boxes)
         for ep in eps:
             pts = np.array([ep["attempts"][0]["start"][:2]] + [a["end"][:2] for a in ep["attempts"]])
             ax.plot(pts[:, 0], pts[:, 1], "-", lw=0.8, color="tab:green" if ep["is_success"] else "tab:red", alpha=0.7)

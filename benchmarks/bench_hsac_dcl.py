@@ -182,7 +182,7 @@ def main(argv=None) -> int:
         for key in ("avg_return01", "final_success"):
             xa, xb = [r[key] for r in ra], [r[key] for r in rb]
             lo, hi = report.welch_diff_ci(xa, xb)
-            v = report.verdict((lo, hi)) if min(len(xa), len(xb)) >= 5 else "inconclusive"
+            v = report.verdict((lo, hi), n=min(len(xa), len(xb)))
             diffs.append({"question": question, "a": a, "b": b, "metric": key, "n_a": len(xa), "n_b": len(xb),
                           "difference": round(float(np.mean(xa) - np.mean(xb)), 3), "lo": round(lo, 3),
                           "hi": round(hi, 3), "verdict": v})

@@ -28,7 +28,6 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-MIN_SEEDS = 5
 
 #: folder -> (title, {arm: (sweep dir, run-name prefix, spec)}, [(a, b)] differences)
 STUDIES = {
@@ -113,7 +112,7 @@ def summarise(name: str, tidy_runs: bool) -> None:
         n = min(len(xa), len(xb))
         diffs.append({"a": a, "b": b, "n_a": len(xa), "n_b": len(xb), "auc_diff": float(np.mean(xa) - np.mean(xb)),
                       "ci_low": lo, "ci_high": hi,
-                      "verdict": report.verdict((lo, hi)) if n >= MIN_SEEDS else "inconclusive"})
+                      "verdict": report.verdict((lo, hi), n=n)})
     for fname, rows_ in (("summary.csv", summary), ("differences.csv", diffs)):
         cols: list[str] = []
         for r in rows_:
@@ -140,7 +139,7 @@ def summarise(name: str, tidy_runs: bool) -> None:
         lines += [f"| {r['arm']} | " + " | ".join(f"{r.get(f'{k}_last_mean', float('nan')):.3f}" for k in inst) + " |"
                   for r in summary]
     lines += ["", f"Differences of mean AUC, Welch's t 95% interval (`hrl_edu.report.welch_diff_ci`); the verdict is "
-              f"`inconclusive` when the interval spans 0 or an arm has fewer than {MIN_SEEDS} seeds.", "",
+              f"`inconclusive` when the interval spans 0 or an arm has fewer than {report.MIN_SEEDS} seeds.", "",
               "| a - b | n | difference | interval | verdict |", "|---|---|---|---|---|"]
     lines += [f"| {d['a']} - {d['b']} | {d['n_a']} vs {d['n_b']} | {d['auc_diff']:+.3f} | "
               f"[{d['ci_low']:+.3f}, {d['ci_high']:+.3f}] | {d['verdict']} |" for d in diffs]

@@ -109,20 +109,29 @@ def final_table(groups: Mapping[str, Sequence[str | Path]], metric: str = "eval_
     return out
 
 
-def arena(env, ax=None):
-    """Draw a point-mass env's walls (from its MuJoCo model) seen from above; returns the axes."""
-    import matplotlib.pyplot as plt
+def wall_boxes(env) -> list[tuple[float, float, float, float]]:
+    """An env's walls seen from above: every box geom of its MuJoCo model, as (cx, cy, hx, hy)
+    (the input of :func:`hrl_edu.trace.walk_summary`'s ``walls``)."""
     import mujoco
+
+    m = env.unwrapped.model
+    return [(float(m.geom_pos[i][0]), float(m.geom_pos[i][1]), float(m.geom_size[i][0]), float(m.geom_size[i][1]))
+            for i in range(m.ngeom) if int(m.geom_type[i]) == int(mujoco.mjtGeom.mjGEOM_BOX)]
+
+
+def arena(env, ax=None):
+    """Draw an env's walls (:func:`wall_boxes`) seen from above; returns the axes. A point-mass env's axes end at
+    its ``arena`` half-size, others at the walls' extent."""
+    import matplotlib.pyplot as plt
     from matplotlib.patches import Rectangle
 
     if ax is None:
         _, ax = plt.subplots(figsize=(4, 4))
-    m = env.unwrapped.model
-    for i in range(m.ngeom):
-        if int(m.geom_type[i]) == int(mujoco.mjtGeom.mjGEOM_BOX):
-            (x, y, _), (hx, hy, _) = m.geom_pos[i], m.geom_size[i]
-            ax.add_patch(Rectangle((x - hx, y - hy), 2 * hx, 2 * hy, color="0.25"))
-    lim = float(env.unwrapped.arena) + 0.2
+    boxes = wall_boxes(env)
+    for x, y, hx, hy in boxes:
+        ax.add_patch(Rectangle((x - hx, y - hy), 2 * hx, 2 * hy, color="0.25"))
+    half = getattr(env.unwrapped, "arena", None)
+    lim = float(half) + 0.2 if half is not None else max(max(abs(x) + hx, abs(y) + hy) for x, y, hx, hy in boxes)
     ax.set_xlim(-lim, lim)
     ax.set_ylim(-lim, lim)
     ax.set_aspect("equal")

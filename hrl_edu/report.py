@@ -34,6 +34,8 @@ from pathlib import Path
 import numpy as np
 
 DEFAULT_METRICS = ("eval_success_rate", "eval_return")
+#: fewest seeds per group for a verdict other than "inconclusive" (a claim needs >= 5 seeds)
+MIN_SEEDS = 5
 #: config.json keys that are bookkeeping, not config
 _META = ("hrl_edu_version", "commit", "command")
 
@@ -158,9 +160,13 @@ def welch_diff_ci(a: Sequence[float], b: Sequence[float], level: float = 0.95) -
     return d - half, d + half
 
 
-def verdict(interval: tuple[float, float], better: str = "better", worse: str = "worse") -> str:
-    """``better`` if the interval of a difference lies above 0, ``worse`` if below, else ``"inconclusive"``."""
+def verdict(interval: tuple[float, float], better: str = "better", worse: str = "worse", n: int | None = None,
+            min_seeds: int = MIN_SEEDS) -> str:
+    """``better`` if the interval of a difference lies above 0, ``worse`` if below, else ``"inconclusive"``; also
+    ``"inconclusive"`` when ``n`` (the smaller group's number of seeds) is given and below ``min_seeds``."""
     lo, hi = interval
+    if n is not None and n < min_seeds:
+        return "inconclusive"
     if not (np.isfinite(lo) and np.isfinite(hi)):
         return "inconclusive"
     if lo > 0:

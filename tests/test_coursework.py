@@ -116,8 +116,8 @@ def test_student_notebook_runs_and_reports_every_exercise_unsolved(built, name, 
     nb = nbformat.read(built / "student" / name, as_version=4)
     NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(ROOT / "tutorials")}}).execute()
     # kept for the site test (tests/test_docs.py), which renders these pages instead of running them a second time
-    (built / "executed").mkdir(exist_ok=True)
-    nbformat.write(nb, built / "executed" / name)
+    (built / "executed" / "student").mkdir(parents=True, exist_ok=True)
+    nbformat.write(nb, built / "executed" / "student" / name)
     graded = [c for c in nb.cells if c.get("metadata", {}).get("nbgrader", {}).get("grade")]
     for c in graded:
         printed = "".join(o.get("text", "") for o in c.outputs if o.get("output_type") == "stream")

@@ -4,7 +4,6 @@ The build fails on a Sphinx warning, a cell error or a broken relative link (too
 itself is tested on pages made here, so a check that stopped finding broken links would fail.
 """
 
-import shutil
 import sys
 from pathlib import Path
 
@@ -47,16 +46,10 @@ def test_site_builds_at_smoke_with_tutorials_api_and_guide(course_build, tmp_pat
     monkeypatch.setenv("HRL_EDU_BUDGET", "smoke")
     # tests/test_coursework.py has run every student notebook at the smoke budget in this session (same worker,
     # earlier file) and kept the executed copies: the site renders those. Run alone, the build executes them itself.
-    students = sorted(p.name for p in (course_build / "student").glob("*.ipynb"))
     executed = course_build / "executed"
-    reuse = students and all((executed / n).exists() for n in students)
-    if reuse:
-        kept = tmp_path / "kept"
-        (kept / "student").mkdir(parents=True)
-        for n in students:
-            shutil.copy(executed / n, kept / "student" / n)
+    reuse = all((executed / "student" / p.name).exists() for p in (course_build / "student").glob("*.ipynb"))
     index = build_docs.build(tmp_path / "site", execute=not reuse, budget="smoke",
-                             assignments_dir=kept if reuse else course_build)
+                             assignments_dir=executed if reuse else course_build)
     site = index.parent
     for page in ("instructor_guide.html", "reference.html", "api.html", "tutorials/00_setup_and_rendering.html",
                  "tutorials/08_hsac_dcl.html", "api/hrl_edu.exercises.html"):

@@ -34,4 +34,6 @@ def test_verdict_says_inconclusive_when_the_interval_spans_zero():
     assert report.verdict((-0.4, -0.1)) == "worse"
     assert report.verdict((-0.1, 0.4)) == "inconclusive"
     assert report.verdict((float("nan"), float("nan"))) == "inconclusive"
+    assert report.verdict((0.1, 0.4), n=5) == "better"
+    assert report.verdict((0.1, 0.4), n=3) == "inconclusive"  # too few seeds for a claim, whatever the interval
     assert report.welch_diff_ci([1.0], [0.0, 1.0]) != report.welch_diff_ci([1.0], [0.0, 1.0])  # nan: one seed

@@ -150,7 +150,8 @@ def comparisons(sweep: Path, manifest: dict) -> list[str]:
     if len(configs) < 2:
         return []
     lines = ["", "Each config against the one it adds settings to: final greedy success, difference of means with "
-             "Welch's 95% interval over the finished seeds (`hrl_edu.report.welch_diff_ci`).", "",
+             "Welch's 95% interval over the finished seeds (`hrl_edu.report.welch_diff_ci`); `inconclusive` when it spans 0 "
+             "or either config has fewer than 5 seeds.", "",
              "| config | against | n | mean ± sd | base n | base mean ± sd | difference [95% interval] | verdict |",
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for config in configs:
@@ -162,7 +163,7 @@ def comparisons(sweep: Path, manifest: dict) -> list[str]:
         sd = lambda v: float(np.std(v, ddof=1)) if len(v) > 1 else float("nan")  # noqa: E731
         diff = f"{np.mean(a) - np.mean(b):+.2f} [{lo:+.2f}, {hi:+.2f}]" if np.isfinite(lo) else "(needs 2 seeds each)"
         lines.append(f"| {_label(config)} | {_label(base)} | {len(a)} | {np.mean(a):.2f} ± {sd(a):.2f} | {len(b)} | "
-                     f"{np.mean(b):.2f} ± {sd(b):.2f} | {diff} | {verdict((lo, hi))} |")
+                     f"{np.mean(b):.2f} ± {sd(b):.2f} | {diff} | {verdict((lo, hi), n=min(len(a), len(b)))} |")
     return lines
 
 

@@ -30,22 +30,6 @@ ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "data" / "seed_tasks"
 
 
-def wall_boxes(env) -> list[tuple[float, float, float, float]]:
-    """The arena's walls seen from above: every box geom above the floor, as (cx, cy, hx, hy)."""
-    import mujoco
-
-    m = env.unwrapped.model
-    return [(float(m.geom_pos[i][0]), float(m.geom_pos[i][1]), float(m.geom_size[i][0]), float(m.geom_size[i][1]))
-            for i in range(m.ngeom) if int(m.geom_type[i]) == int(mujoco.mjtGeom.mjGEOM_BOX) and m.geom_pos[i][2] > 0]
-
-
-def _draw(ax, boxes) -> None:
-    from matplotlib.patches import Rectangle
-
-    for cx, cy, hx, hy in boxes:
-        ax.add_patch(Rectangle((cx - hx, cy - hy), 2 * hx, 2 * hy, color="0.3"))
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("sweep", help="a sweep folder under data/seed_tasks (e.g. ant_four_rooms)")
@@ -64,7 +48,7 @@ def main(argv=None) -> int:
     import matplotlib.pyplot as plt
     import torch
 
-    from hrl_edu import trace, train
+    from hrl_edu import plots, trace, train
     from hrl_edu.train import git_commit
 
     torch.set_num_threads(1)
@@ -83,16 +67,14 @@ def main(argv=None) -> int:
         seed0 = run.train_cfg.eval_seed
         eps = [trace.greedy_trace(run.agent, env, seed=seed0 + i) for i in range(args.episodes)]
         steps = int(train.read_metrics(sweep / r["name"])[-1]["env_steps"])
-        boxes = wall_boxes(env)
-        stats = {"env_steps": steps, **trace.walk_summary(eps, walls=boxes)}
+        stats = {"env_steps": steps, **trace.walk_summary(eps, walls=plots.wall_boxes(env))}
         result["runs"][r["name"]] = stats
-        _draw(ax, boxes)
+        plots.arena(env, ax)
         for ep in eps:
             pts = np.array([ep["attempts"][0]["start"][:2]] + [a["end"][:2] for a in ep["attempts"]])
             ax.plot(pts[:, 0], pts[:, 1], "-", lw=0.8, color="tab:green" if ep["is_success"] else "tab:red", alpha=0.7)
             ax.plot(*pts[0], "o", ms=2.5, color="k")
             ax.plot(*np.asarray(ep["goal"])[:2], "*", ms=6, color="tab:blue")
-        ax.set_aspect("equal")
         ax.set_title(f"{r['name']} at {steps // 1000}k\nsuccess {stats['success']:.2f}, {stats['moved']:.2f} m/attempt",
                      fontsize=8)
         ax.tick_params(labelsize=7)

@@ -133,37 +133,72 @@ def _base(config: dict, configs: list[dict]) -> dict | None:
     return configs[0] if configs and configs[0] != config else None
 
 
-def comparisons(sweep: Path, manifest: dict) -> list[str]:
-    """Per config: final greedy success minus its base config's, Welch's 95% interval over the finished seeds."""
-    from hrl_edu.report import verdict, welch_diff_ci
+#: sweeps whose runs are compared with a config of another sweep (sweep -> (other sweep, its config)): a change of
+#: env_kwargs (the subgoal's dimensions) needs its own spec, but its base is the other sweep's full set-up
+CROSS_BASE = {"ant_reacher_subgoal": ("ant_reacher_ablation", {})}
+
+
+def _finals(sweep: Path, manifest: dict) -> tuple[dict[tuple, list[tuple[float, float]]], dict[tuple, dict]]:
+    """Finished runs per config: (final greedy success, mean over the evaluations) per seed."""
     from hrl_edu.train import read_metrics
 
-    finals: dict[tuple, list[float]] = {}
+    finals: dict[tuple, list[tuple[float, float]]] = {}
     as_given: dict[tuple, dict] = {}  # the config in the spec's order, for its label
     for run in manifest["runs"]:
         d = sweep / run["name"]
         if run["status"] == "done" and (d / "metrics.csv").exists():
+            s = [float(r["eval_success_rate"]) for r in read_metrics(d)]
             key = tuple(sorted(run["config"].items()))
-            finals.setdefault(key, []).append(float(read_metrics(d)[-1]["eval_success_rate"]))
+            finals.setdefault(key, []).append((s[-1], float(np.mean(s))))
             as_given[key] = run["config"]
+    return finals, as_given
+
+
+def comparisons(sweep: Path, manifest: dict) -> list[str]:
+    """Per config against its base config: final greedy success and its mean over the evaluations (the area under
+    the curve, which also credits learning sooner), difference of means with Welch's 95% interval over the finished
+    seeds."""
+    from hrl_edu.report import verdict, welch_diff_ci
+
+    finals, as_given = _finals(sweep, manifest)
+    pairs = []  # (label, base label, values, base values)
     configs = [as_given[k] for k in finals]
-    if len(configs) < 2:
-        return []
-    lines = ["", "Each config against the one it adds settings to: final greedy success, difference of means with "
-             "Welch's 95% interval over the finished seeds (`hrl_edu.report.welch_diff_ci`); `inconclusive` when it spans 0 "
-             "or either config has fewer than 5 seeds.", "",
-             "| config | against | n | mean ± sd | base n | base mean ± sd | difference [95% interval] | verdict |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for config in configs:
         base = _base(config, configs)
-        if base is None:
-            continue
-        a, b = finals[tuple(sorted(config.items()))], finals[tuple(sorted(base.items()))]
-        lo, hi = welch_diff_ci(a, b)
-        sd = lambda v: float(np.std(v, ddof=1)) if len(v) > 1 else float("nan")  # noqa: E731
-        diff = f"{np.mean(a) - np.mean(b):+.2f} [{lo:+.2f}, {hi:+.2f}]" if np.isfinite(lo) else "(needs 2 seeds each)"
-        lines.append(f"| {_label(config)} | {_label(base)} | {len(a)} | {np.mean(a):.2f} ± {sd(a):.2f} | {len(b)} | "
-                     f"{np.mean(b):.2f} ± {sd(b):.2f} | {diff} | {verdict((lo, hi), n=min(len(a), len(b)))} |")
+        if base is not None:
+            pairs.append((_label(config), _label(base), finals[tuple(sorted(config.items()))],
+                          finals[tuple(sorted(base.items()))]))
+    if sweep.name in CROSS_BASE:
+        other, base = CROSS_BASE[sweep.name]
+        path = DATA / other / "manifest.json"
+        if path.exists():
+            ofinals, _ = _finals(path.parent, json.loads(path.read_text()))
+            b = ofinals.get(tuple(sorted(base.items())))
+            if b:
+                for key, a in finals.items():
+                    pairs.append((f"{_label(as_given[key])} ({manifest['spec'].get('env_kwargs', {})})",
+                                  f"`{other}`: {_label(base)}", a, b))
+    if not pairs:
+        return []
+    lines = ["", "Each config against the one it adds settings to: final greedy success and its mean over the "
+             "evaluations (which also credits learning sooner), difference of means with Welch's 95% interval over "
+             "the finished seeds (`hrl_edu.report.welch_diff_ci`); `inconclusive` when it spans 0 or either config "
+             "has fewer than 5 seeds.", "",
+             "| config | against | n | base n | final: mean ± sd | base | difference [95% interval] | verdict | "
+             "mean over evaluations: difference [95% interval] | verdict |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    sd = lambda v: float(np.std(v, ddof=1)) if len(v) > 1 else float("nan")  # noqa: E731
+    for label, base_label, a, b in pairs:
+        row = [label, base_label, str(len(a)), str(len(b))]
+        for i in (0, 1):
+            x, y = [v[i] for v in a], [v[i] for v in b]
+            lo, hi = welch_diff_ci(x, y)
+            if i == 0:
+                row += [f"{np.mean(x):.2f} ± {sd(x):.2f}", f"{np.mean(y):.2f} ± {sd(y):.2f}"]
+            row.append(f"{np.mean(x) - np.mean(y):+.2f} [{lo:+.2f}, {hi:+.2f}]" if np.isfinite(lo)
+                       else "(needs 2 seeds each)")
+            row.append(verdict((lo, hi), n=min(len(x), len(y))))
+        lines.append("| " + " | ".join(row) + " |")
     return lines
 
 

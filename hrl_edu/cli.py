@@ -149,6 +149,8 @@ def main(argv: list[str] | None = None) -> int:
     sw.add_argument("--workers", type=int, default=None, help="runs at once (default: the cores, or the Ray CPUs)")
     sw.add_argument("--address", default=None, help="a running Ray cluster (HOST:PORT, ray://HOST:10001, auto)")
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    sl = sub.add_parser("slim", help="make a run's checkpoint.pt evaluation-only (no optimisers or target networks)")
+    sl.add_argument("run_dir", nargs="+")
     dg = sub.add_parser("diagnose", help="read a run's per-level instruments: saturation, critic, relabels")
     dg.add_argument("run_dir")
     rp = sub.add_parser("report", help="statistics over seeds, curves and steps-to-threshold for a dir of runs")
@@ -188,6 +190,12 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "eval":
             result = train.evaluate_run(args.run_dir, episodes=args.episodes, seed=args.seed, video=args.video)
             print(" ".join(f"{k}={v:.3f}" if isinstance(v, float) else f"{k}={v}" for k, v in result.items()))
+            return 0
+        if args.command == "slim":
+            for run_dir in args.run_dir:
+                before, after = train.slim_checkpoint(run_dir)
+                print(f"{run_dir}/checkpoint.pt: {before / 1e6:.2f} MB -> {after / 1e6:.2f} MB (evaluation only: "
+                      "load_run and `hrl-edu eval` read it; training cannot continue from it)")
             return 0
         if args.command == "sweep":
             from hrl_edu import sweep

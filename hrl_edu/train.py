@@ -628,6 +628,66 @@ def _load_torch(path: Path, fields: tuple[str, ...]) -> dict:
     return state
 
 
+#: what only training needs in a learner's state: optimiser moments (``opt``, ``*_opt``) and target networks
+#: (``*_target``)
+_TRAINING_ONLY = ("_opt", "_target")
+
+
+def _training_only(key) -> bool:
+    return isinstance(key, str) and (key == "opt" or key.endswith(_TRAINING_ONLY))
+
+
+def slim_state(state):
+    """An agent's ``state_dict()`` without what only training needs (optimiser state, target networks).
+
+    What is left (actors, critics, temperatures, normalisers, counters) is what greedy evaluation, the instruments
+    and the videos use: about a quarter of a DDPG checkpoint. :func:`load_run` rebuilds the rest (targets equal to
+    their online networks, fresh optimisers); training cannot continue from it."""
+    if isinstance(state, dict):
+        return {k: slim_state(v) for k, v in state.items() if not _training_only(k)}
+    if isinstance(state, (list, tuple)):
+        return type(state)(slim_state(v) for v in state)
+    return state
+
+
+def _unslim(slim, fresh):
+    """``fresh`` (a newly built agent's state) with ``slim``'s values: a missing ``X_target`` takes ``X``'s values,
+    a missing optimiser keeps the fresh one."""
+    if isinstance(fresh, dict) and isinstance(slim, dict):
+        out = {}
+        for k, v in fresh.items():
+            if k in slim:
+                out[k] = _unslim(slim[k], v)
+            elif isinstance(k, str) and k.endswith("_target") and k[: -len("_target")] in slim:
+                out[k] = _unslim(slim[k[: -len("_target")]], v)
+            else:
+                out[k] = v
+        return out
+    if isinstance(fresh, (list, tuple)) and isinstance(slim, (list, tuple)) and len(fresh) == len(slim):
+        return type(fresh)(_unslim(a, b) for a, b in zip(slim, fresh, strict=True))
+    return slim
+
+
+def slim_checkpoint(run_dir: str | Path) -> tuple[int, int]:
+    """Rewrite ``run_dir/checkpoint.pt`` as an evaluation-only checkpoint (:func:`slim_state`); returns its size in
+    bytes before and after. ``hrl-edu slim RUN_DIR`` on the command line."""
+    path = Path(run_dir) / "checkpoint.pt"
+    if not path.exists():
+        raise FileNotFoundError(f"{run_dir} has no checkpoint.pt to slim")
+    state = _load_torch(path, ("agent", "env_steps"))
+    before = path.stat().st_size
+    if not state.get("slim"):
+        _atomic_torch_save({"agent": slim_state(state["agent"]), "env_steps": state["env_steps"], "slim": True}, path)
+    return before, path.stat().st_size
+
+
+def _refuse_slim(path: Path, ckpt: dict) -> None:
+    if ckpt.get("slim"):
+        raise ValueError(f"{path} is an evaluation-only checkpoint (`hrl-edu slim`: no optimiser state or target "
+                         "networks), so training cannot continue from it; load it with load_run / `hrl-edu eval`, "
+                         "or train the run again")
+
+
 @dataclass
 class Run:
     """A loaded run: the agent, its configs and its env id."""
@@ -661,6 +721,8 @@ def load_run(run_dir: str | Path) -> Run:
     sections = _sections_from_json(spec, env, data["sections"], data.get("preset"))
     agent = spec.build(env, sections, train_cfg.seed)
     state = _load_torch(ckpt_path, ("agent",))
+    if state.get("slim"):
+        state["agent"] = _unslim(state["agent"], agent.state_dict())
     try:
         agent.load_state_dict(state["agent"])
     except Exception as exc:
@@ -748,6 +810,7 @@ def train(
     first_seed: int | None = train_cfg.seed
     if warm:
         ckpt = _load_torch(out / "checkpoint.pt", ("agent", "env_steps"))
+        _refuse_slim(out / "checkpoint.pt", ckpt)
         agent.load_state_dict(ckpt["agent"])
         env_steps = int(ckpt["env_steps"])
         rows = [r for r in _read_rows(out) if r["env_steps"] <= env_steps]
@@ -767,6 +830,7 @@ def train(
     elif resume:
         ckpt = _load_torch(out / "checkpoint.pt", ("agent", "env_steps"))
         res = _load_torch(out / "resume.pt", ("agent", "env_steps", "episodes", "next_eval", "wall_s", "env_rng"))
+        _refuse_slim(out / "checkpoint.pt", ckpt)
         if int(ckpt["env_steps"]) != int(res["env_steps"]):
             # checkpoint.pt and resume.pt are saved one after the other: a kill in between leaves them apart
             raise InconsistentResume(

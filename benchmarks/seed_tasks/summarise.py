@@ -208,17 +208,19 @@ def comparisons(sweep: Path, manifest: dict) -> list[str]:
 SHIP = {
     "learn_causal": ("causal", {"ddpg.normalise_inputs": "true"}, None),
     "seed_ant_reacher": ("ant_reacher", {}, None),
-    # one seed only: a push checkpoint (3 x 256 networks, their targets and Adam's moments) is 4.5 MB, and data/
-    # stays under 50 MB; seed 1 is the first seed (by number) that met the target
+    # one seed only (seed 1, the first by number that met the target): the others' checkpoints were pruned when a
+    # push checkpoint with Adam's moments and target networks was 4.5 MB; evaluation-only it is 1.1 MB
     "seed_push": ("push", {}, [1]),
 }
 
 
 def ship() -> None:
-    """Prune finished runs' checkpoints to SHIP's, and write SHIP's data/manifest.json entries.
+    """Prune finished runs' checkpoints to SHIP's, make the finished ones evaluation-only (`hrl-edu slim`: no
+    optimisers or target networks, a quarter of the size; unfinished runs keep theirs, to continue), and write SHIP's
+    data/manifest.json entries.
 
     Replay buffers (resume.pt) and TensorBoard files are left alone: .gitignore keeps them out of git."""
-    from hrl_edu.train import read_metrics
+    from hrl_edu.train import read_metrics, slim_checkpoint
 
     keep, kept_dirs = {}, set()
     for name, (sweep, config, seeds) in SHIP.items():
@@ -237,6 +239,10 @@ def ship() -> None:
             d = mpath.parent / r["name"]
             if r["status"] == "done" and d not in kept_dirs and (d / "checkpoint.pt").exists():
                 (d / "checkpoint.pt").unlink()
+    for sweep, runs in keep.values():
+        for r in runs:
+            if r["status"] == "done":
+                slim_checkpoint(DATA / sweep / r["name"])
     manifest_path = ROOT / "data" / "manifest.json"
     manifest = json.loads(manifest_path.read_text())
     entries = [e for e in manifest["entries"] if e["name"] not in keep]

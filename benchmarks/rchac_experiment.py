@@ -192,7 +192,7 @@ def summarise(root: Path, all_jobs: list[dict]) -> tuple[list[dict], list[dict],
                 lo, hi = report.welch_diff_ci(xa, xb)
                 diffs.append({"task": task, "a": a, "b": b, "auc_diff": float(np.mean(xa) - np.mean(xb)),
                               "ci_low": lo, "ci_high": hi, "n_a": len(xa), "n_b": len(xb),
-                              "verdict": report.verdict((lo, hi))})
+                              "verdict": report.verdict((lo, hi), n=min(len(xa), len(xb)))})
     return results, summary, diffs
 
 
@@ -258,7 +258,7 @@ def write_readme(root: Path, summary: list[dict], diffs: list[dict], meta: dict)
               "| task | a - b | n | difference | interval | verdict |", "|---|---|---|---|---|---|"]
     lines += [f"| {d['task']} | {d['a']} - {d['b']} | {d['n_a']} vs {d['n_b']} | {d['auc_diff']:+.2f} | "
               f"[{d['ci_low']:+.2f}, {d['ci_high']:+.2f}] | "
-              f"{d['verdict'] if min(d['n_a'], d['n_b']) >= 5 else 'inconclusive (n < 5)'} |" for d in diffs]
+              f"{d['verdict']}{' (n < 5)' if min(d['n_a'], d['n_b']) < 5 else ''} |" for d in diffs]
     lines += ["", "Run directories in `runs/` keep config.json (every config field, the command, the commit) and "
               "metrics.csv; checkpoint.pt only for seed 0 of the Point variants that tutorial 07 re-evaluates.", ""]
     (root / "README.md").write_text("\n".join(lines))

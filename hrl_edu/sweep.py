@@ -9,7 +9,7 @@ The spec (YAML or JSON; JSON needs nothing extra, YAML needs PyYAML)::
     env: PointReach-v0         # a goal env id
     steps: 20000               # env steps per run
     seeds: 3                   # a count (seeds 0, 1, 2) or a list: [0, 7, 11]
-    env_kwargs: {}             # optional, passed to the env (the same for every run)
+    env_kwargs: {}             # optional, passed to the env of every run
     preset: null               # optional, a named preset of the algorithm
     overrides:                 # optional, `--set` pairs shared by every run
       hidden: [64, 64]
@@ -20,12 +20,15 @@ The spec (YAML or JSON; JSON needs nothing extra, YAML needs PyYAML)::
     configs:                   # ... and/or a list of override sets
       - {batch_size: 256}
       - {batch_size: 64, train_freq: 2}
+      - {env.control: joint}   # an ``env.`` key is an env_kwargs entry of this config's runs
 
 The runs are every config x every seed. A config is ``overrides``, then one entry of ``configs``, then one
 point of ``grid`` (with both, every entry of ``configs`` is crossed with every grid point; with neither, the
 sweep is one config over the seeds). Keys and values are those of ``hrl-edu train --set key=value``: a key is a
 config field (``lr``) or ``section.field`` (``sac.lr``); a value is a number, a string, a boolean or a list
 (``[64, 64]``, the same as ``"64,64"``). ``seed`` and ``total_steps`` are the sweep's own (``seeds``, ``steps``).
+A key ``env.NAME`` is not a config field but an argument of the env's constructor for that config's runs (on top of
+``env_kwargs``; its value as JSON, else a string), so that one sweep can compare env variants.
 
 The output directory::
 
@@ -76,6 +79,8 @@ SPEC_KEYS = ("name", "algo", "env", "steps", "seeds", "grid", "configs", "overri
 REQUIRED_KEYS = ("algo", "env", "steps", "seeds")
 #: override keys the sweep sets itself (with the spec key to use instead)
 RESERVED = {"seed": "seeds", "total_steps": "steps", "algo": "algo", "env_id": "env"}
+#: a config key with this prefix is an env constructor argument (env.control -> env_kwargs["control"])
+ENV_PREFIX = "env."
 #: seconds to wait for a Ray address to answer before giving up
 RAY_CONNECT_TIMEOUT = 3.0
 #: attempts (about a second each) of ray.init to reach a cluster's GCS at an address that accepts connections
@@ -101,6 +106,8 @@ class Job:
     """The config's own overrides (from ``configs`` and ``grid``): what tells it from the others."""
     overrides: dict[str, str]
     """Everything passed to ``train`` as ``--set`` pairs: ``overrides`` of the spec, then ``config``."""
+    env_kwargs: dict = field(default_factory=dict)
+    """The env's constructor arguments: the spec's ``env_kwargs``, then the config's ``env.`` keys."""
 
 
 @dataclass
@@ -120,11 +127,24 @@ class Spec:
     def jobs(self) -> list[Job]:
         """Every (config, seed), configs outermost, with unique deterministic directory names."""
         labels = _labels(self.configs)
-        return [
-            Job(f"{label}_s{seed}", seed, dict(cfg), {**self.overrides, **cfg})
-            for cfg, label in zip(self.configs, labels, strict=True)
-            for seed in self.seeds
-        ]
+        jobs = []
+        for cfg, label in zip(self.configs, labels, strict=True):
+            both = {**self.overrides, **cfg}
+            sets = {k: v for k, v in both.items() if not k.startswith(ENV_PREFIX)}
+            env = {**self.env_kwargs, **{k[len(ENV_PREFIX):]: _env_value(v) for k, v in both.items()
+                                         if k.startswith(ENV_PREFIX)}}
+            jobs += [Job(f"{label}_s{seed}", seed, dict(cfg), sets, env) for seed in self.seeds]
+        return jobs
+
+
+def _env_value(text: str):
+    """An ``env.`` value (a ``--set`` string) as the env gets it: JSON (numbers, true/false, lists), else the text."""
+    if text == "none":
+        return None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError:
+        return text
 
 
 def load_spec(source: str | Path | dict, check: bool = True) -> Spec:
@@ -263,6 +283,15 @@ def check_spec(spec: Spec) -> None:
         env = train.make_env(spec.env, **spec.env_kwargs)
     except (ValueError, TypeError) as exc:
         raise SweepError(f"env {spec.env!r} with env_kwargs {spec.env_kwargs}: {exc}") from None
+    seen = [spec.env_kwargs]
+    for job in spec.jobs():  # each config's env variant (its env. keys) is made once too
+        if job.env_kwargs not in seen:
+            seen.append(job.env_kwargs)
+            try:
+                train.make_env(spec.env, **job.env_kwargs).close()
+            except (ValueError, TypeError) as exc:
+                raise SweepError(f"config {_label(job.config)}: env {spec.env!r} with env_kwargs {job.env_kwargs}: "
+                                 f"{exc}") from None
     try:
         sections = train.ALGORITHMS[spec.algo].defaults(env, spec.preset)
     except (ValueError, KeyError) as exc:
@@ -274,6 +303,8 @@ def check_spec(spec: Spec) -> None:
     allowed = sorted(f"{s}.{n}" for s, names in fields.items() for n in names)
     for i, cfg in enumerate(spec.configs):
         for key in {**spec.overrides, **cfg}:
+            if key.startswith(ENV_PREFIX):
+                continue  # an env constructor argument, checked by making the env above
             sec, _, name = key.rpartition(".")
             ok = name in fields.get(sec, ()) if sec else any(name in names for names in fields.values())
             if not ok:
@@ -670,6 +701,7 @@ def _prepare_manifest(spec: Spec, out: Path, jobs: list[Job]) -> dict:
             )
         if rec is None:
             rec = {"name": job.name, "seed": job.seed, "config": job.config, "overrides": job.overrides,
+                   **({"env_kwargs": job.env_kwargs} if job.env_kwargs != spec.env_kwargs else {}),
                    "status": "pending", "attempts": 0, "wall_s": 0.0, "started": None, "finished": None,
                    "resumed_from": None, "final": None, "error": None}
         runs.append(rec)
@@ -798,7 +830,7 @@ def _run(spec: Spec, out: Path, jobs: list[Job], backend: str, workers: int | No
                            resumed_from=last if mode in ("resume", "warm") else None, error=None)
                 handle = be.submit({"out": str(out / job.name), "algo": spec.algo, "env": spec.env,
                                     "steps": spec.steps, "seed": job.seed, "overrides": job.overrides,
-                                    "env_kwargs": spec.env_kwargs, "preset": spec.preset, "mode": mode})
+                                    "env_kwargs": job.env_kwargs, "preset": spec.preset, "mode": mode})
                 running[handle] = job
                 _write_json(path, manifest)
             note()

@@ -217,6 +217,25 @@ def test_grid_is_a_cartesian_product_crossed_with_configs():
     assert len({j.name for j in jobs}) == len(jobs)
 
 
+def test_env_keys_of_a_config_reach_its_env_and_nothing_else(tmp_path):
+    spec = sweep.load_spec({**SPEC, "seeds": 1, "steps": 100, "env_kwargs": {"goal_threshold": 0.2},
+                            "configs": [{}, {"env.goal_threshold": 0.5, "env.subgoal_velocity": True}]})
+    jobs = spec.jobs()
+    assert [j.env_kwargs for j in jobs] == [{"goal_threshold": 0.2}, {"goal_threshold": 0.5, "subgoal_velocity": True}]
+    assert all(not any(k.startswith("env.") for k in j.overrides) for j in jobs)
+    assert jobs[1].name == "env.goal_threshold=0.5_env.subgoal_velocity=true_s0"
+    manifest = sweep.run_sweep(spec, tmp_path / "sw", workers=1, progress=False)
+    assert [r["status"] for r in manifest["runs"]] == ["done", "done"]
+    made = [json.loads((tmp_path / "sw" / j.name / "config.json").read_text())["env_kwargs"] for j in jobs]
+    assert made == [j.env_kwargs for j in jobs]
+    assert manifest["runs"][1]["env_kwargs"] == jobs[1].env_kwargs and "env_kwargs" not in manifest["runs"][0]
+
+
+def test_a_bad_env_key_names_its_config():
+    with pytest.raises(sweep.SweepError, match=r"config env.no_such_argument=1: env 'PointReach-v0' with env_kwargs"):
+        sweep.load_spec({**SPEC, "configs": [{}, {"env.no_such_argument": 1}]})
+
+
 def test_yaml_and_json_specs(tmp_path, monkeypatch):
     (tmp_path / "s.yaml").write_text("algo: sac-her\nenv: PointReach-v0\nsteps: 200\nseeds: 2\ngrid:\n  lr: [0.001, 0.0003]\n")
     (tmp_path / "s.json").write_text(json.dumps({"algo": "sac-her", "env": "PointReach-v0", "steps": 200, "seeds": 2}))

@@ -1,8 +1,8 @@
 # The hierarchy's remaining switches, one at a time, on 2-level HAC AntReacher-v0: 5 seeds per config, 100k env
 # steps (where the full set-up first reaches 0.2-1.0 in ant_reacher.yaml). Each config changes one setting of
 # ant_reacher.yaml back: level 0's hindsight goals from its own attempt only (HAC), 25 actions per subgoal with
-# 20 subgoals (H0 = 25), and HAC's 40 level-0 updates per episode. The subgoal dimensions are the env's, so the
-# velocity subgoals of HAC have their own spec (ant_reacher_subgoal.yaml). About 4 hours on 2 cores, resumable:
+# 20 subgoals (H0 = 25), HAC's 40 level-0 updates per episode, and HAC's subgoals (x, y, z and the two velocities,
+# an env argument) instead of x, y. About 3 hours on 2 cores, resumable:
 #   nohup hrl-edu sweep benchmarks/seed_tasks/ant_reacher_ablation.yaml --out data/seed_tasks/ant_reacher_ablation --workers 3 &
 #   python benchmarks/seed_tasks/summarise.py        # each config against the full set-up, Welch intervals
 name: ant_reacher_ablation
@@ -18,3 +18,4 @@ configs:
   - {l0_goal_horizon: 0}
   - {time_scales: [25, 20]}
   - {l0_updates_per_episode: 40}
+  - {env.subgoal: xyz_v}

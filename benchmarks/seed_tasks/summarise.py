@@ -133,11 +133,6 @@ def _base(config: dict, configs: list[dict]) -> dict | None:
     return configs[0] if configs and configs[0] != config else None
 
 
-#: sweeps whose runs are compared with a config of another sweep (sweep -> (other sweep, its config)): a change of
-#: env_kwargs (the subgoal's dimensions) needs its own spec, but its base is the other sweep's full set-up
-CROSS_BASE = {"ant_reacher_subgoal": ("ant_reacher_ablation", {})}
-
-
 def _finals(sweep: Path, manifest: dict) -> tuple[dict[tuple, list[tuple[float, float]]], dict[tuple, dict]]:
     """Finished runs per config: (final greedy success, mean over the evaluations) per seed."""
     from hrl_edu.train import read_metrics
@@ -168,16 +163,6 @@ def comparisons(sweep: Path, manifest: dict) -> list[str]:
         if base is not None:
             pairs.append((_label(config), _label(base), finals[tuple(sorted(config.items()))],
                           finals[tuple(sorted(base.items()))]))
-    if sweep.name in CROSS_BASE:
-        other, base = CROSS_BASE[sweep.name]
-        path = DATA / other / "manifest.json"
-        if path.exists():
-            ofinals, _ = _finals(path.parent, json.loads(path.read_text()))
-            b = ofinals.get(tuple(sorted(base.items())))
-            if b:
-                for key, a in finals.items():
-                    pairs.append((f"{_label(as_given[key])} ({manifest['spec'].get('env_kwargs', {})})",
-                                  f"`{other}`: {_label(base)}", a, b))
     if not pairs:
         return []
     lines = ["", "Each config against the one it adds settings to: final greedy success and its mean over the "

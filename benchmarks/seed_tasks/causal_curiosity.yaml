@@ -1,0 +1,18 @@
+# CHAC's question on its own task, now that 2-level HAC learns it (causal.yaml: 0.80-0.90 at 60k with normalised
+# inputs): does curiosity help where the agent must first find the button? CausalDependency-v0, --preset tuned,
+# 40k env steps, 5 seeds per config: CHAC's surprise (eta 0.5), the constant control (r_c = -1: the same reward
+# rescaling without the surprise) and eta 1 (the extrinsic reward alone: HAC, with the forward models trained
+# beside it and unused). About 2.5 hours on 2 cores, resumable:
+#   nohup hrl-edu sweep benchmarks/seed_tasks/causal_curiosity.yaml --out data/seed_tasks/causal_curiosity --workers 3 &
+#   python benchmarks/seed_tasks/summarise.py        # each config against the first (surprise), Welch intervals
+name: causal_curiosity
+algo: chac
+env: CausalDependency-v0
+preset: tuned
+steps: 40000
+seeds: 5
+overrides: {eval_every: 5000}
+configs:
+  - {curiosity.signal: surprise}
+  - {curiosity.signal: constant}
+  - {curiosity.eta: 1.0}

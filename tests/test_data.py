@@ -26,6 +26,9 @@ def test_data_is_small():
     total = sum(p.stat().st_size for p in DATA.rglob("*") if p.is_file())
     assert total < 50 * 2**20, f"data/ holds {total / 2**20:.1f} MB; keep it under 50 MB"
     assert not list(DATA.rglob("resume.pt")), "resume.pt (replay buffers) must not be shipped in data/"
+    big = {str(p.relative_to(DATA)): round(p.stat().st_size / 2**20, 2) for p in DATA.rglob("checkpoint.pt")
+           if p.stat().st_size > 2 * 2**20}
+    assert not big, f"checkpoints over 2 MB (MB): {big}; `hrl-edu slim RUN_DIR` keeps what evaluation needs"
 
 
 @pytest.mark.parametrize("entry", MANIFEST, ids=lambda e: e["name"])

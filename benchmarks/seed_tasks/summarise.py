@@ -23,8 +23,8 @@ ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "data" / "seed_tasks"
 SPECS = ROOT / "benchmarks" / "seed_tasks"
 #: task -> (success target, seeds that must meet it) from the targets in the README
-TARGETS = {"ant_level0": (0.5, 2), "ant_reacher": (0.8, 2), "ant_four_rooms": (0.5, 2), "causal": (0.5, 2),
-           "push": (0.5, 2)}
+TARGETS = {"ant_level0": (0.5, 2), "ant_reacher": (0.8, 2), "ant_reacher_ablation": (0.8, 2), "ant_four_rooms": (0.5, 2),
+           "causal": (0.5, 2), "push": (0.5, 2)}
 
 
 def _label(config: dict) -> str:

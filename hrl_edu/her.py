@@ -327,9 +327,9 @@ def sample_her_batch(
     names = ["obs", "desired_goal", "action", "reward", "next_obs", "terminated"]
     names += [k for k in keep if k not in names]
     n_her = int(rho * batch_size)
-    if n_her and "next_achieved_goal" not in names:
-        names.append("next_achieved_goal")
     if n_her:
+        if "next_achieved_goal" not in names:
+            names.append("next_achieved_goal")
         if reward_fn is None:
             raise ValueError(
                 "sample_her_batch: reward_fn is None but n_sampled_goal > 0 needs it to recompute rewards"

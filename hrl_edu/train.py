@@ -829,8 +829,8 @@ def train(
         (out / "config.json").write_text(json.dumps(data, indent=2))
     elif resume:
         ckpt = _load_torch(out / "checkpoint.pt", ("agent", "env_steps"))
-        res = _load_torch(out / "resume.pt", ("agent", "env_steps", "episodes", "next_eval", "wall_s", "env_rng"))
         _refuse_slim(out / "checkpoint.pt", ckpt)
+        res = _load_torch(out / "resume.pt", ("agent", "env_steps", "episodes", "next_eval", "wall_s", "env_rng"))
         if int(ckpt["env_steps"]) != int(res["env_steps"]):
             # checkpoint.pt and resume.pt are saved one after the other: a kill in between leaves them apart
             raise InconsistentResume(

@@ -73,7 +73,9 @@ def test_slim_checkpoint_replays_the_same_greedy_evaluation(pair):
 
 def test_slimming_twice_changes_nothing(pair):
     _, _, slim, (_, after) = pair
+    stamp = (slim / "checkpoint.pt").stat().st_mtime_ns
     assert train.slim_checkpoint(slim) == (after, after)
+    assert (slim / "checkpoint.pt").stat().st_mtime_ns == stamp  # not rewritten
 
 
 @pytest.mark.parametrize("resume", [True, "warm"])

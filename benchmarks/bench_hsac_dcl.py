@@ -23,10 +23,12 @@ Writes into ``--out`` (default ``data/hsac_dcl``): ``runs/<variant>_<env>_s<seed
 ``results.csv`` (one row per run; run dirs keep config.json and metrics.csv, checkpoint.pt only for the first seed
 by default, never resume.pt), ``summary.csv`` (per variant: mean, std over seeds), ``curves.png``,
 and ``meta.json`` (command, commit, date, settings). Runs already complete in ``runs/`` are reused,
-so an interrupted benchmark continues where it stopped.
+so an interrupted benchmark continues where it stopped (a run cut off midway starts again). ``--workers N`` trains
+N runs at a time, each in its own process.
 
     python benchmarks/bench_hsac_dcl.py                         # ArmReach, 10000 steps, seeds 0 1 2
     python benchmarks/bench_hsac_dcl.py --env ArmPush7DoF-v0 --steps 10000 --variants sac-her hsac-ng dcl-paper-ng
+    python benchmarks/bench_hsac_dcl.py --steps 100000 --seeds 0 1 2 3 4 --workers 2   # two runs at a time
     python benchmarks/bench_hsac_dcl.py --smoke                 # seconds: checks the script only
 """
 
@@ -57,6 +59,23 @@ def variants() -> dict[str, tuple[str, dict]]:
         for short, variant in CURRICULA.items():
             out[f"dcl-{short}-{shaping}"] = ("hsac-dcl", {"shaping": shaping, "curriculum.variant": variant})
     return out
+
+
+def train_one(algo, env, steps, seed, run_dir, overrides, keep_resume, keep_checkpoint) -> float:
+    """Train one run from scratch (a worker process may call this); returns its wall seconds."""
+    import torch
+
+    from hrl_edu import train
+
+    torch.set_num_threads(1)
+    run_dir = Path(run_dir)
+    t = time.perf_counter()
+    train.train(algo, env, steps=steps, seed=seed, out=run_dir, overrides=overrides, progress=False, overwrite=True)
+    if not keep_resume:  # replay buffers: megabytes each, not needed to load or plot a run
+        (run_dir / "resume.pt").unlink(missing_ok=True)
+    if not keep_checkpoint:
+        (run_dir / "checkpoint.pt").unlink(missing_ok=True)  # curves need metrics.csv only
+    return time.perf_counter() - t
 
 
 def run_metrics(run_dir: Path, threshold: float, ep_len: int) -> dict:
@@ -93,8 +112,11 @@ def main(argv=None) -> int:
     p.add_argument("--keep-resume", action="store_true", help="keep resume.pt (replay buffers) in the run dirs")
     p.add_argument("--checkpoints", choices=("all", "first-seed", "none"), default="first-seed",
                    help="which runs keep checkpoint.pt (data/ stays small; videos need one trained agent)")
+    p.add_argument("--workers", type=int, default=1, help="runs trained at a time, each in its own process")
     p.add_argument("--smoke", action="store_true", help="tiny sizes: check that everything runs")
     args = p.parse_args(argv)
+    if args.workers < 1:
+        p.error(f"--workers {args.workers}: must be >= 1")
 
     import torch
 
@@ -115,9 +137,9 @@ def main(argv=None) -> int:
     env.close()
     extra = dict(kv.split("=", 1) for kv in args.set)
 
-    results = []
     # seeds outermost: an interrupted benchmark has every variant at the same number of seeds (complete runs are
-    # reused when it is started again)
+    # reused when it is started again); with --workers N the runs still start in that order
+    jobs = []
     for seed in args.seeds:
         for name in chosen:
             algo, ov = table[name]
@@ -132,19 +154,30 @@ def main(argv=None) -> int:
                 if algo.startswith("hsac"):
                     overrides["meta_batch_size"] = "8"
             done = (run_dir / "metrics.csv").exists() and train.read_metrics(run_dir)[-1]["env_steps"] >= args.steps
-            if not done:
-                t = time.perf_counter()
-                train.train(algo, args.env, steps=args.steps, seed=seed, out=run_dir, overrides=overrides,
-                            progress=False, overwrite=True)
-                print(f"{name:<18} seed {seed}: {time.perf_counter() - t:6.1f} s", flush=True)
-                if not args.keep_resume:  # replay buffers: megabytes each, not needed to load or plot a run
-                    (run_dir / "resume.pt").unlink(missing_ok=True)
-                if args.checkpoints == "none" or (args.checkpoints == "first-seed" and seed != args.seeds[0]):
-                    (run_dir / "checkpoint.pt").unlink(missing_ok=True)  # curves need metrics.csv only
-            row = {"variant": name, "algo": algo, "seed": seed, **run_metrics(run_dir, args.threshold, ep_len),
-                   "run": str(run_dir.relative_to(out))}
-            results.append(row)
-            print("   ", {k: row[k] for k in ("avg_return", "final_success", "steps_to_threshold")}, flush=True)
+            keep_ckpt = args.checkpoints == "all" or (args.checkpoints == "first-seed" and seed == args.seeds[0])
+            jobs.append((name, algo, seed, run_dir, overrides, done, keep_ckpt))
+    todo = [(algo, args.env, args.steps, seed, str(run_dir), overrides, args.keep_resume, keep_ckpt)
+            for name, algo, seed, run_dir, overrides, done, keep_ckpt in jobs if not done]
+    if todo:
+        print(f"{len(todo)} of {len(jobs)} runs to train, {args.workers} at a time", flush=True)
+    if args.workers == 1:
+        for job in todo:
+            print(f"{Path(job[4]).name}: {train_one(*job):6.1f} s", flush=True)
+    elif todo:
+        import concurrent.futures as cf
+        import multiprocessing as mp
+
+        with cf.ProcessPoolExecutor(args.workers, mp_context=mp.get_context("spawn")) as pool:
+            futures = {pool.submit(train_one, *job): Path(job[4]).name for job in todo}
+            for fut in cf.as_completed(futures):
+                print(f"{futures[fut]}: {fut.result():6.1f} s", flush=True)  # a failed run raises here
+    results = []
+    for name, algo, seed, run_dir, _, _, _ in jobs:
+        row = {"variant": name, "algo": algo, "seed": seed, **run_metrics(run_dir, args.threshold, ep_len),
+               "run": str(run_dir.relative_to(out))}
+        results.append(row)
+        print(f"{name:<18} seed {seed}:", {k: row[k] for k in ("avg_return", "final_success", "steps_to_threshold")},
+              flush=True)
 
     with (out / "results.csv").open("w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(results[0]))

@@ -643,7 +643,8 @@ def _spec(curriculum: bool) -> _train.AlgoSpec:
                 allowed = ", ".join(PRESETS) if curriculum else "none (hsac has no curriculum)"
                 raise ValueError(f"{name}: unknown preset {preset!r}; allowed: {allowed}")
             cur = dataclasses.replace(cur, **PRESETS[preset])
-        return {"hsac": HSACConfig(curriculum=curriculum), "sac": SACConfig(hidden=(64, 64)),
+        # the sub-controllers are flat SAC+HER's learner: the same settings (hrl_edu.train.FLAT_SAC)
+        return {"hsac": HSACConfig(curriculum=curriculum), "sac": SACConfig(**_train.FLAT_SAC),
                 "meta": DiscreteSACConfig(hidden=(64, 64), gamma=0.95), "curriculum": cur}
 
     def build(env, sections, seed):

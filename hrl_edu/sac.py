@@ -84,10 +84,9 @@ class SACConfig:
     """Hyperparameters of :class:`SAC` (widths and rates as in Scilab-RL's SAC+HER, gamma as in HER)."""
 
     hidden: tuple[int, ...] = (256, 256, 256)
-    """Hidden layer widths of the actor and of each critic. Measured for flat SAC+HER on PointReach-v0 (6 seeds,
-    4000 env steps, ``benchmarks/README.md``): 64,64 ran 5.5x the env steps/s of 256,256,256 and ended higher
-    (greedy success 0.93 vs 0.80, Welch 95 % of the difference [+0.07, +0.20]); kept until FetchReach-v4, where
-    the HER paper uses 3 x 256, is measured the same way."""
+    """Hidden layer widths of the actor and of each critic. The field's default is Scilab-RL's; flat ``sac-her`` /
+    ``sac`` and HSAC's sub-controllers use 64,64 (:data:`hrl_edu.train.FLAT_SAC`, whose comment gives the A/B on
+    PointReach-v0 and FetchReach-v4: 4-5x the env steps/s, less wall time to success)."""
     lr: float = 1e-3
     """Adam learning rate of the actor, the critics and log_alpha."""
     gamma: float = 0.95
@@ -120,8 +119,12 @@ class SACConfig:
     """Upper clamp of the policy's log std (Spinning Up)."""
     final_init: float | None = FINAL_INIT
     """Last layers of the actor and critics start at U(-final_init, final_init); ``None`` keeps PyTorch's
-    default for a Linear layer, U(+-1/sqrt(fan_in)) (SB3's init). On PointReach-v0 (6 seeds, 64,64) the two
-    gave the same success (final -0.01, Welch 95 % [-0.08, +0.06]): the DDPG paper's small init stays."""
+    default for a Linear layer, U(+-1/sqrt(fan_in)) (SB3's init). The field's default is the DDPG paper's small
+    init, which the bounded critics of HAC's levels start from; flat ``sac-her`` / ``sac`` and HSAC's
+    sub-controllers use ``None`` (:data:`hrl_edu.train.FLAT_SAC`). Why, measured with 64,64 networks
+    (``benchmarks/bench_sac_her_vs_sb3.py``, 6 seeds each): on FetchReach-v4 at 15k env steps PyTorch's init
+    ends at greedy success 0.95 against 0.53 (Welch 95 % of the difference [+0.13, +0.70]; SB3 0.96); on
+    PointReach-v0 the two gave the same success (final -0.01 [-0.08, +0.06])."""
     fast_update: bool = True
     """Run :class:`hrl_edu.fast_update.FastSAC`: the readable :meth:`SAC.update`'s operations, in its order,
     without the per-operation overhead around them (module calls, ``requires_grad_`` toggles, the optimiser's

@@ -103,10 +103,12 @@ class OffPolicyConfig:
     batch_size: int = 256
     """Transitions per gradient step."""
     learning_starts: int = 1_000
-    """Env steps of uniform random actions before the first update. SAC+HER on PointReach-v0 (6 seeds, 64,64)
-    with SB3's 100 learned sooner (mean greedy success over the evaluations at 1k-4k steps 0.62 vs 0.43, Welch
-    95 % of the difference [+0.11, +0.26]; at 4k 0.97 vs 0.93, inconclusive); kept at 1000 until FetchReach-v4
-    is measured the same way."""
+    """Env steps of uniform random actions before the first update. SB3's 100 was measured against it for
+    SAC+HER (64,64, 6 seeds each): on PointReach-v0 it learned sooner (mean greedy success over the evaluations
+    at 1k-4k steps 0.62 vs 0.43, Welch 95 % of the difference [+0.11, +0.26]; final inconclusive); on
+    FetchReach-v4 (15k steps) it decided nothing, with either init (with PyTorch's: final -0.13 [-0.41, +0.15],
+    mean over the evaluations +0.04 [-0.12, +0.19]), and 2 of 12 of its seeds ended at or below 0.35. Kept at
+    1000, as HSAC's ``learning_starts``."""
     train_freq: int = 1
     """Do ``gradient_steps`` updates every this many env steps."""
     gradient_steps: int = 1
@@ -325,6 +327,21 @@ class AlgoSpec:
     """TrainConfig fields this algorithm sets differently (e.g. a sparser eval schedule for long episodes)."""
 
 
+#: What ``hrl-edu train sac-her`` / ``sac`` change in :class:`~hrl_edu.sac.SACConfig` (HSAC's sub-controllers too).
+#: Chosen from the A/B of ``benchmarks/bench_sac_her_vs_sb3.py`` (6 seeds per arm, greedy success on 20 fixed
+#: episodes; numbers in benchmarks/README.md):
+#: - ``hidden=(64, 64)``, for wall time: 256,256,256 runs at 0.18-0.25x the env steps/s. On PointReach-v0 (4k
+#:   steps) 64,64 also ends higher, 0.93 against 0.80 (Welch 95 % of the difference [+0.07, +0.20]). On
+#:   FetchReach-v4 (15k steps, PyTorch's init) 256,256,256 learns in fewer env steps (mean success over the
+#:   evaluations +0.39 [+0.26, +0.52]; 1.00 in every seed at 7.5k) but not in less time (64,64 is at 0.95 after
+#:   71 s of training, 256,256,256 at 1.00 after 129 s), and 2 of its 6 seeds later fell to 0.00 for an
+#:   evaluation; final success -0.12 [-0.54, +0.31], inconclusive. ``--set hidden=256,256,256`` for sample
+#:   efficiency (the HER paper's widths).
+#: - ``final_init=None`` (PyTorch's init, as SB3): on FetchReach-v4 0.95 against 0.53 with U(+-3e-3)
+#:   ([+0.13, +0.70]; SB3 at the same settings 0.96); on PointReach-v0 no difference ([-0.08, +0.06]).
+FLAT_SAC = {"hidden": (64, 64), "final_init": None}
+
+
 def _flat(learner: str, use_her: bool) -> AlgoSpec:
     learner_cls, cfg_cls = {"sac": (SAC, SACConfig), "ddpg": (DDPG, DDPGConfig)}[learner]
 
@@ -332,7 +349,7 @@ def _flat(learner: str, use_her: bool) -> AlgoSpec:
         if preset is not None:
             raise ValueError(f"{learner}: no presets for flat learners (got preset={preset!r})")
         loop = OffPolicyConfig(n_sampled_goal=4 if use_her else 0)
-        return {"loop": loop, learner: cfg_cls()}
+        return {"loop": loop, learner: cfg_cls(**FLAT_SAC) if learner == "sac" else cfg_cls()}
 
     def build(env, sections, seed):
         return FlatAgent(env, learner_cls, sections[learner], sections["loop"], seed)

@@ -81,6 +81,7 @@ MATCHED = {
     "alpha_init": 1.0,  # SB3 ent_coef="auto" starts at 1.0
     "autotune": True,
     "target_entropy": None,  # both: -dim(A)
+    "final_init": None,  # both: PyTorch's default init of the last layers (SB3's, and hrl-edu's flat default)
     "sb3_inputs": "dict",  # SB3 only: "dict" = MultiInputPolicy's flattened dict; "obs+goal" = hrl-edu's inputs
     "defaults": "matched",  # "own": each library at its own defaults (the fields above are then not passed)
 }
@@ -784,8 +785,8 @@ time-limit ends are not terminal; buffer 1e6 transitions; seeds as given; 1 torc
 evaluation every {ev} env steps on the same 20 seeded episodes; success = info["is_success"] at the last step.
 Not matched (implementation choices of each library, kept as they are):
 {inputs}
-- initialisation: hrl-edu's last layers start at U(+-3e-3) (actor: one MLP giving mean and log_std); SB3 uses PyTorch's
-  default init and separate mean / log_std heads.
+- actor heads: hrl-edu's actor is one MLP whose last layer gives mean and log_std; SB3 has separate mean and log_std
+  heads on a shared body (both start from PyTorch's default init).
 - critic loss: SB3 0.5 * (MSE1 + MSE2), hrl-edu MSE1 + MSE2 (same direction; Adam is nearly scale-invariant).
 - update order: SB3 updates alpha first and reuses one policy sample for the actor and alpha losses, drawn before the
   critic step; hrl-edu steps critic, actor (a fresh sample), then alpha. Both use the alpha from before the step.

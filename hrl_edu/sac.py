@@ -121,10 +121,8 @@ class SACConfig:
     """Last layers of the actor and critics start at U(-final_init, final_init); ``None`` keeps PyTorch's
     default for a Linear layer, U(+-1/sqrt(fan_in)) (SB3's init). The field's default is the DDPG paper's small
     init, which the bounded critics of HAC's levels start from; flat ``sac-her`` / ``sac`` and HSAC's
-    sub-controllers use ``None`` (:data:`hrl_edu.train.FLAT_SAC`). Why, measured with 64,64 networks
-    (``benchmarks/bench_sac_her_vs_sb3.py``, 6 seeds each): on FetchReach-v4 at 15k env steps PyTorch's init
-    ends at greedy success 0.95 against 0.53 (Welch 95 % of the difference [+0.13, +0.70]; SB3 0.96); on
-    PointReach-v0 the two gave the same success (final -0.01 [-0.08, +0.06])."""
+    sub-controllers use ``None`` (:data:`hrl_edu.train.FLAT_SAC`, whose comment gives the A/B: on FetchReach-v4
+    it ends far higher, on PointReach-v0 the same)."""
     fast_update: bool = True
     """Run :class:`hrl_edu.fast_update.FastSAC`: the readable :meth:`SAC.update`'s operations, in its order,
     without the per-operation overhead around them (module calls, ``requires_grad_`` toggles, the optimiser's

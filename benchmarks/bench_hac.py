@@ -253,7 +253,7 @@ def main(argv=None) -> int:
                 vals.append(at[-1]["eval_success_rate"] if at else float("nan"))
             v = np.array(vals, dtype=float)
             table.append({"group": label, "budget": b, "n": len(v), "mean": round(float(v.mean()), 3),
-                          "std": round(float(v.std()), 3), "min": float(v.min()), "max": float(v.max()),
+                          "std": round(float(v.std(ddof=1)) if len(v) > 1 else float("nan"), 3), "min": float(v.min()), "max": float(v.max()),
                           f"seeds_ge_{args.threshold}": int((v >= args.threshold).sum())})
 
     # ---- print

@@ -55,6 +55,15 @@ def aligned(run_dirs: Sequence[str | Path], metric: str = "eval_success_rate", x
     return np.array(common), np.array([[s[c] for c in common] for s in series], dtype=float)
 
 
+def sample_std(ys: np.ndarray) -> np.ndarray:
+    """Sample standard deviation over seeds (axis 0, ddof=1), the one convention of the package's tables and
+    bands; NaN with a single seed (the spread of one run is unknown, not zero)."""
+    ys = np.asarray(ys, dtype=float)
+    if len(ys) < 2:
+        return np.full(ys.shape[1:], np.nan)
+    return ys.std(0, ddof=1)
+
+
 #: One colour per learner wherever it appears, so a curve keeps its colour from one tutorial to the next.
 LABEL_COLOURS = {"SAC": "tab:blue", "DDPG": "tab:orange", "SAC + HER": "tab:green", "DDPG + HER": "tab:red"}
 
@@ -67,7 +76,8 @@ def learning_curves(
     title: str | None = None,
     colours: Mapping[str, str] | None = None,
 ):
-    """Mean over seeds with a shaded band (``std``, or ``minmax``) for each labelled group of runs.
+    """Mean over seeds with a shaded band (``std``: one sample standard deviation, ddof=1; or ``minmax``) for each
+    labelled group of runs. A group of one run has no std band.
 
     A label found in ``colours`` (or else in :data:`LABEL_COLOURS`) gets that colour; others take the next of
     matplotlib's cycle.
@@ -81,7 +91,8 @@ def learning_curves(
     for label, dirs in groups.items():
         xs, ys = aligned(dirs, metric)
         mean = ys.mean(0)
-        lo, hi = (mean - ys.std(0), mean + ys.std(0)) if spread == "std" else (ys.min(0), ys.max(0))
+        sd = sample_std(ys)
+        lo, hi = (mean - sd, mean + sd) if spread == "std" else (ys.min(0), ys.max(0))
         if metric.endswith("success_rate"):  # a rate's band stays inside [0, 1]
             lo, hi = np.clip(lo, 0, 1), np.clip(hi, 0, 1)
         colour = (colours or {}).get(label, LABEL_COLOURS.get(label))
@@ -99,12 +110,13 @@ def learning_curves(
 
 
 def final_table(groups: Mapping[str, Sequence[str | Path]], metric: str = "eval_success_rate") -> list[dict]:
-    """Last value of ``metric`` per group: mean, std, min, max and n (for a printed summary)."""
+    """Last value of ``metric`` per group: mean, std (ddof=1; NaN for one run), min, max and n (for a printed
+    summary)."""
     out = []
     for label, dirs in groups.items():
         _, ys = aligned(dirs, metric)
         last = ys[:, -1]
-        out.append({"group": label, "mean": float(last.mean()), "std": float(last.std()),
+        out.append({"group": label, "mean": float(last.mean()), "std": float(sample_std(last)),
                     "min": float(last.min()), "max": float(last.max()), "n": len(dirs)})
     return out
 

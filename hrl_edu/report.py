@@ -176,6 +176,35 @@ def verdict(interval: tuple[float, float], better: str = "better", worse: str = 
     return "inconclusive"
 
 
+def compare(a: Sequence[float], b: Sequence[float], better: str = "better", worse: str = "worse",
+            level: float = 0.95, min_seeds: int = MIN_SEEDS) -> dict:
+    """One research question's answer: ``mean(a) - mean(b)`` over seeds, Welch's interval and the verdict.
+
+    The verdict is ``better`` / ``worse`` only when the interval excludes 0 *and* each group has at least
+    ``min_seeds`` values; otherwise ``"inconclusive"``. Returns ``difference, lo, hi, n_a, n_b, verdict``."""
+    x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    lo, hi = welch_diff_ci(x, y, level)
+    d = float(x.mean() - y.mean()) if len(x) and len(y) else float("nan")
+    return {"difference": d, "lo": lo, "hi": hi, "n_a": len(x), "n_b": len(y),
+            "verdict": verdict((lo, hi), better, worse, n=min(len(x), len(y)), min_seeds=min_seeds)}
+
+
+def run_scores(run_dirs: Sequence[str | Path], metric: str = "eval_success_rate") -> dict[str, np.ndarray]:
+    """Per run: ``final`` (the last evaluation's ``metric``) and ``mean`` (its mean over the run's evaluations, an
+    area under the curve that also credits learning sooner), in the order of ``run_dirs``."""
+    from hrl_edu.train import read_metrics
+
+    finals, means = [], []
+    for d in run_dirs:
+        rows = read_metrics(d)
+        if not rows or metric not in rows[0]:
+            raise ValueError(f"{d}: metrics.csv has no {metric!r} values")
+        v = np.array([r[metric] for r in rows], dtype=float)
+        finals.append(v[-1])
+        means.append(v.mean())
+    return {"final": np.array(finals), "mean": np.array(means)}
+
+
 def steps_to_threshold(xs: Sequence[float], ys: Sequence[float], thr: float = 0.9) -> float:
     """The first ``xs[i]`` with ``ys[i] >= thr`` (xs in increasing order); NaN if ``ys`` never gets there."""
     xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)

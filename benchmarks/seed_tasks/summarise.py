@@ -187,6 +187,50 @@ def comparisons(sweep: Path, manifest: dict) -> list[str]:
     return lines
 
 
+#: comparisons between sweeps of one task, preset, budget and seed set: (question, (sweep, config), (base sweep,
+#: config)); each pair differs in what the question names
+CROSS = [
+    ("the learned subgoal space, curious HAC (RCHAC - CHAC)",
+     ("causal_rchac", {"regularisation.stable_coeff": "0.1"}), ("causal_curiosity", {"curiosity.signal": "surprise"})),
+    ("the learned subgoal space, no curiosity (hac-reg - HAC)",
+     ("causal_hess", {}), ("causal_curiosity", {"curiosity.eta": "1.0"})),
+]
+
+
+def cross_comparisons() -> list[str]:
+    """CROSS's pairs over their finished seeds, as in :func:`comparisons`; pairs whose sweeps are missing are left
+    out."""
+    from hrl_edu.report import compare
+
+    rows = []
+    for question, (sa, ca), (sb, cb) in CROSS:
+        got = []
+        for sweep, config in ((sa, ca), (sb, cb)):
+            path = DATA / sweep / "manifest.json"
+            if not path.exists():
+                break
+            finals, _ = _finals(DATA / sweep, json.loads(path.read_text()))
+            got.append(finals.get(tuple(sorted(config.items())), []))
+        if len(got) < 2 or not (got[0] and got[1]):
+            continue
+        row = [question, f"`{sa}` {_label(ca)}", f"`{sb}` {_label(cb)}", f"{len(got[0])} vs {len(got[1])}"]
+        for i in (0, 1):
+            r = compare([v[i] for v in got[0]], [v[i] for v in got[1]])
+            row.append(f"{r['difference']:+.2f} [{r['lo']:+.2f}, {r['hi']:+.2f}]" if np.isfinite(r["lo"])
+                       else "(needs 2 seeds each)")
+            row.append(r["verdict"])
+        rows.append("| " + " | ".join(row) + " |")
+    if not rows:
+        return []
+    return ["## Across sweeps", "",
+            "Pairs of configs from different sweeps of the same task, preset, budget and seeds (`CROSS` in "
+            "`benchmarks/seed_tasks/summarise.py`): difference of means with Welch's 95% interval over the finished "
+            "seeds; `inconclusive` when it spans 0 or either arm has fewer than 5 seeds.", "",
+            "| question | arm | against | n | final: difference [95% interval] | verdict | "
+            "mean over evaluations: difference [95% interval] | verdict |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- |", *rows, ""]
+
+
 #: runs whose checkpoint ships (data/manifest.json entry name -> sweep, config filter, seeds or None for all). Finished runs of other
 #: configs keep only config.json and metrics.csv (data/ stays small); unfinished runs keep their checkpoint, so
 #: that `hrl-edu sweep` can continue them in a clone (a warm restart: replay buffers are never shipped).
@@ -273,6 +317,7 @@ def main() -> int:
     for sweep in sweeps:
         lines, _ = summarise_sweep(sweep)
         out += lines
+    out += cross_comparisons()
     (DATA / "README.md").write_text("\n".join(out) + "\n")
     print(f"wrote {DATA / 'README.md'} ({len(sweeps)} sweeps)")
     return 0

@@ -495,7 +495,7 @@ def evaluate(agent, env: gym.Env, episodes: int, seed: int) -> dict[str, float]:
     return {
         "eval_success_rate": float(np.mean(succ)),
         "eval_return": float(np.mean(rets)),
-        "eval_success_std": float(np.std(succ)),
+        "eval_success_std": float(np.std(succ, ddof=1)) if len(succ) > 1 else float("nan"),  # ddof=1, as everywhere
         "eval_ep_len": float(np.mean(lens)),
     }
 

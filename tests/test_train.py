@@ -238,3 +238,17 @@ def test_tensorboard_off_writes_no_events(tmp_path, monkeypatch):
     monkeypatch.setenv("HRL_EDU_TENSORBOARD", "0")
     out = _run(tmp_path)
     assert not (out / "tb").exists()
+
+
+def test_evaluate_reports_the_sample_std_of_its_episodes():
+    import numpy as np
+
+    from hrl_edu import train as _t
+
+    class Alternating:  # succeeds on even seeds
+        def run_episode(self, env, train, seed):
+            return {"is_success": float(seed % 2 == 0), "return": -1.0, "steps": 5}
+
+    out = _t.evaluate(Alternating(), None, episodes=4, seed=0)
+    assert out["eval_success_rate"] == 0.5
+    assert out["eval_success_std"] == pytest.approx(np.std([1, 0, 1, 0], ddof=1))  # 0.577; ddof=0 gives 0.5

@@ -28,7 +28,8 @@ sweep is one config over the seeds). Keys and values are those of ``hrl-edu trai
 config field (``lr``) or ``section.field`` (``sac.lr``); a value is a number, a string, a boolean or a list
 (``[64, 64]``, the same as ``"64,64"``). ``seed`` and ``total_steps`` are the sweep's own (``seeds``, ``steps``).
 A key ``env.NAME`` is not a config field but an argument of the env's constructor for that config's runs (on top of
-``env_kwargs``; its value as JSON, else a string), so that one sweep can compare env variants.
+``env_kwargs``; its value as JSON, else a string), so that one sweep can compare env variants. A key ``arm``
+names the config: its runs are ``DIR/<arm>_s<seed>`` instead of a name made of its keys.
 
 The output directory::
 
@@ -74,6 +75,8 @@ import traceback
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+#: a config's optional name: its runs are DIR/<arm>_s<seed> (else a label made of its keys); not a config field
+ARM_KEY = "arm"
 #: the keys a spec may have
 SPEC_KEYS = ("name", "algo", "env", "steps", "seeds", "grid", "configs", "overrides", "env_kwargs", "preset")
 REQUIRED_KEYS = ("algo", "env", "steps", "seeds")
@@ -129,7 +132,7 @@ class Spec:
         labels = _labels(self.configs)
         jobs = []
         for cfg, label in zip(self.configs, labels, strict=True):
-            both = {**self.overrides, **cfg}
+            both = {k: v for k, v in {**self.overrides, **cfg}.items() if k != ARM_KEY}
             sets = {k: v for k, v in both.items() if not k.startswith(ENV_PREFIX)}
             env = {**self.env_kwargs, **{k[len(ENV_PREFIX):]: _env_value(v) for k, v in both.items()
                                          if k.startswith(ENV_PREFIX)}}
@@ -303,8 +306,8 @@ def check_spec(spec: Spec) -> None:
     allowed = sorted(f"{s}.{n}" for s, names in fields.items() for n in names)
     for i, cfg in enumerate(spec.configs):
         for key in {**spec.overrides, **cfg}:
-            if key.startswith(ENV_PREFIX):
-                continue  # an env constructor argument, checked by making the env above
+            if key.startswith(ENV_PREFIX) or key == ARM_KEY:
+                continue  # an env constructor argument (checked by making the env above), or the arm's name
             sec, _, name = key.rpartition(".")
             ok = name in fields.get(sec, ()) if sec else any(name in names for names in fields.values())
             if not ok:
@@ -371,6 +374,8 @@ def _text(value, where: str) -> str:
 
 
 def _label(cfg: dict[str, str]) -> str:
+    if ARM_KEY in cfg:
+        return re.sub(r"[^A-Za-z0-9._=+-]", "-", cfg[ARM_KEY])
     if not cfg:
         return "default"
     text = "_".join(f"{k}={v}" for k, v in cfg.items())

@@ -231,6 +231,14 @@ def test_env_keys_of_a_config_reach_its_env_and_nothing_else(tmp_path):
     assert manifest["runs"][1]["env_kwargs"] == jobs[1].env_kwargs and "env_kwargs" not in manifest["runs"][0]
 
 
+def test_an_arm_names_its_runs_and_is_not_a_setting():
+    spec = sweep.load_spec({**SPEC, "seeds": [0, 1], "configs": [{"arm": "small", "batch_size": 8},
+                                                                {"batch_size": 32}]})
+    jobs = spec.jobs()
+    assert [j.name for j in jobs] == ["small_s0", "small_s1", "batch_size=32_s0", "batch_size=32_s1"]
+    assert all("arm" not in j.overrides for j in jobs) and jobs[0].overrides["batch_size"] == "8"
+
+
 def test_a_bad_env_key_names_its_config():
     with pytest.raises(sweep.SweepError, match=r"config env.no_such_argument=1: env 'PointReach-v0' with env_kwargs"):
         sweep.load_spec({**SPEC, "configs": [{}, {"env.no_such_argument": 1}]})

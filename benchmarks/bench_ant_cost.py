@@ -7,7 +7,7 @@
    bodies) and gymnasium's Ant-v5 side by side, with the physics steps each env step makes
    (frame_skip) and the cost of one physics step (mj_step). The ratios are printed in the same run.
 2. A 2-level HAC training profile on AntReacher-v0 (HAC's schedule, and the settings of
-   benchmarks/seed_tasks/ant_reacher.yaml), with the fast update (``ddpg.fast_update``, the default) and
+   experiments/seed_tasks/ant_reacher.yaml), with the fast update (``ddpg.fast_update``, the default) and
    the readable one side by side:
    seconds in env.step, in acting (the levels' forward passes), in the updates, and the rest (storing,
    relabelling, Python), per 1000 env steps.
@@ -70,7 +70,7 @@ class _Timer:
         return inner
 
 
-#: the settings of benchmarks/seed_tasks/ant_reacher.yaml
+#: the settings of experiments/seed_tasks/ant_reacher.yaml
 SEED_TASK = ({"ddpg.normalise_inputs": "true", "time_scales": "50,10", "l0_goal_horizon": "100",
               "l0_updates_per_episode": "200", "subgoal_radius": "2.0"}, {"body": "heavy", "subgoal": "xy"})
 
@@ -126,7 +126,7 @@ def main(argv=None) -> int:
                   f"{r['frame_skip']:>15}{r['mj_step_us']:>12.1f}")
     profiles = {}
     setups = {"HAC's schedule (40 updates of 1024 per level per episode)": (None, None),
-              "benchmarks/seed_tasks/ant_reacher.yaml (200 level-0 updates)": SEED_TASK}
+              "experiments/seed_tasks/ant_reacher.yaml (200 level-0 updates)": SEED_TASK}
     for i, (name, (over, kw)) in enumerate(setups.items()):
         # the fast update (the default) and the readable one (ddpg.fast_update=false), order alternating by set-up
         for fast in ((True, False) if i % 2 == 0 else (False, True)):

@@ -6,6 +6,9 @@
     hrl-edu eval DIR --episodes N [--video FILE]
     hrl-edu sweep SPEC --out DIR [--backend local|ray] [--workers N] [--address ADDR]
     hrl-edu report DIR [--out DIR] [--metric M ...] [--threshold 0.9]
+    hrl-edu report --compare NAME       an experiment's verdicts by the protocol; rewrites its README
+    hrl-edu experiments                 the experiments (experiments/NAME/spec.yaml) and their runs
+    hrl-edu run-experiment NAME [--workers N] [--sweep S]
 """
 
 from __future__ import annotations
@@ -154,13 +157,22 @@ def main(argv: list[str] | None = None) -> int:
     dg = sub.add_parser("diagnose", help="read a run's per-level instruments: saturation, critic, relabels")
     dg.add_argument("run_dir")
     rp = sub.add_parser("report", help="statistics over seeds, curves and steps-to-threshold for a dir of runs")
-    rp.add_argument("run_dir", help="a sweep directory, or any directory of run directories")
+    rp.add_argument("run_dir", nargs="?", help="a sweep directory, or any directory of run directories")
+    rp.add_argument("--compare", metavar="NAME", default=None,
+                    help="an experiment (experiments/NAME): its verdicts by the protocol, and its README rewritten")
+    rp.add_argument("--no-write", action="store_true", help="with --compare: print only, leave the README")
     rp.add_argument("--out", default=None, help="where to write report.csv and the plots (default: run_dir)")
     rp.add_argument("--metric", action="append", default=None, help="metric columns (default: eval_success_rate, eval_return)")
     rp.add_argument("--threshold", type=float, default=0.9, help="success rate for steps-to-threshold")
     rp.add_argument("--n-boot", type=int, default=10_000, help="bootstrap resamples")
     rp.add_argument("--seed", type=int, default=0, help="bootstrap seed")
     rp.add_argument("--no-plots", action="store_true")
+    sub.add_parser("experiments", help="list the experiments (experiments/NAME/spec.yaml) and their runs")
+    rx = sub.add_parser("run-experiment", help="train (or continue) an experiment's sweeps, every seed to its budget")
+    rx.add_argument("name", help="an experiment's name (a folder of experiments/) or its spec.yaml")
+    rx.add_argument("--workers", type=int, default=None, help="runs at once (default: the cores)")
+    rx.add_argument("--sweep", default=None, help="only this sweep of the experiment")
+    rx.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
 
     if args.command == "doctor":
@@ -214,8 +226,43 @@ def main(argv: list[str] | None = None) -> int:
 
             print(diagnostics.diagnose(args.run_dir))
             return 0
+        if args.command == "experiments":
+            from hrl_edu import experiments
+
+            for name in experiments.experiment_names():
+                try:
+                    exp = experiments.load_experiment(name)
+                except experiments.ExperimentError as exc:
+                    print(f"{name}: cannot be read: {exc}")
+                    continue
+                runs = [r for rs in exp.arms.values() for r in rs]
+                done = sum(r.complete for r in runs)
+                budgets = " / ".join(f"{b:,}" for b in sorted(set(exp.budgets.values()))) or "?"
+                print(f"{name}: {exp.spec['question']}\n    {len(exp.arms)} arms, {done} of {len(runs)} runs at "
+                      f"their budget ({budgets} env steps)")
+            return 0
+        if args.command == "run-experiment":
+            from hrl_edu import experiments, sweep
+
+            if args.workers is not None and args.workers < 1:
+                raise ValueError(f"--workers must be >= 1; got {args.workers}")
+            manifests = experiments.run(args.name, workers=args.workers, only=args.sweep, progress=not args.quiet)
+            return 1 if any(sweep.summary(m).get("failed") for m in manifests.values()) else 0
+        if args.command == "report" and args.compare is not None:
+            from hrl_edu import experiments
+
+            if args.run_dir is not None:
+                raise ValueError(f"give a run directory ({args.run_dir}) or --compare NAME, not both")
+            exp = experiments.load_experiment(args.compare)
+            print(experiments.format_compare(exp))
+            if not args.no_write:
+                print(f"wrote {experiments.write_readme(exp)}")
+            return 0
         if args.command == "report":
             from hrl_edu import report
+
+            if args.run_dir is None:
+                raise ValueError("give a run directory, or --compare NAME for an experiment")
 
             result = report.report(args.run_dir, out=args.out, metrics=args.metric or report.DEFAULT_METRICS,
                                    threshold=args.threshold, n_boot=args.n_boot, seed=args.seed,

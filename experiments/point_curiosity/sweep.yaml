@@ -2,7 +2,7 @@
 # PointFourRooms-v0 (HAC's four rooms for a point mass: reaching another room is the exploration problem),
 # CHAC with the windowed normalisation (curiosity.normalisation=window, the default), forward models 64x64x64
 # (CHAC's config default, for a CPU budget), eta 0.5, 5 seeds.
-#   hrl-edu sweep data/curiosity/spec.yaml --out data/curiosity/runs --workers 1
+#   hrl-edu sweep experiments/point_curiosity/sweep.yaml --out data/curiosity/runs --workers 1
 name: curiosity-vs-constant
 algo: chac
 env: PointFourRooms-v0

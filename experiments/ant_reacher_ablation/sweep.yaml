@@ -3,8 +3,8 @@
 # ant_reacher.yaml back: level 0's hindsight goals from its own attempt only (HAC), 25 actions per subgoal with
 # 20 subgoals (H0 = 25), HAC's 40 level-0 updates per episode, and HAC's subgoals (x, y, z and the two velocities,
 # an env argument) instead of x, y. About 3 hours on 2 cores, resumable:
-#   nohup hrl-edu sweep benchmarks/seed_tasks/ant_reacher_ablation.yaml --out data/seed_tasks/ant_reacher_ablation --workers 3 &
-#   python benchmarks/seed_tasks/summarise.py        # each config against the full set-up, Welch intervals
+#   nohup hrl-edu sweep experiments/ant_reacher_ablation/sweep.yaml --out data/seed_tasks/ant_reacher_ablation --workers 3 &
+#   hrl-edu report --compare ant_reacher_ablation
 name: ant_reacher_ablation
 algo: hac
 env: AntReacher-v0

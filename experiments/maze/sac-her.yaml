@@ -1,5 +1,5 @@
 # Flat SAC+HER (future, k=4) on the same adapted maze, 64x64 networks, otherwise package defaults.
-# hrl-edu sweep benchmarks/maze/sac-her.yaml --out runs/maze/sac-her; hrl-edu report runs/maze
+# hrl-edu sweep experiments/maze/sac-her.yaml --out data/maze/sac-her; hrl-edu report --compare maze
 name: maze-sac-her
 algo: sac-her
 env: PointMaze_UMaze-v3

@@ -1,5 +1,5 @@
 # 2-level HAC on gymnasium-robotics' PointMaze_UMaze-v3 (adapted by hrl_edu.envs.GoalEnvAdapter), package defaults.
-# hrl-edu sweep benchmarks/maze/hac.yaml --out runs/maze/hac; hrl-edu report runs/maze   (needs pip install -e ".[robotics]")
+# hrl-edu sweep experiments/maze/hac.yaml --out data/maze/hac; hrl-edu report --compare maze   (needs pip install -e ".[robotics]")
 name: maze-hac
 algo: hac
 env: PointMaze_UMaze-v3

@@ -1,7 +1,7 @@
 # Level 0 of the ant alone: 1-level HAC (DDPG + HER, bounded critic) walking the torso to a goal 1-3 m
 # from the start within 50 actions (HAC body). Each config adds one fix to raw or to normalised inputs: an action
 # penalty (on the pre-activation or on the action), a critic bound with slack, 4x the updates; standing still scores 0.
-#   hrl-edu sweep benchmarks/seed_tasks/ant_level0.yaml --out data/seed_tasks/ant_level0
+#   hrl-edu sweep experiments/ant_level0/sweep.yaml --out data/seed_tasks/ant_level0
 #   hrl-edu report data/seed_tasks/ant_level0
 name: ant-level0
 algo: hac

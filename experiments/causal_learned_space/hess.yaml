@@ -4,8 +4,8 @@
 # {raw, learned subgoals} x {no curiosity, curiosity} on one task, preset, budget and seed set.
 # CausalDependency-v0, --preset tuned, 40k env steps (800 episodes), 5 seeds; HESS's schedule as in
 # causal_rchac.yaml (phi every 100 episodes, lambda 0.001 -> 0.1 after episode 500, c = H0 = 10). Resumable:
-#   nohup hrl-edu sweep benchmarks/seed_tasks/causal_hess.yaml --out data/seed_tasks/causal_hess --workers 2 &
-#   python benchmarks/seed_tasks/summarise.py
+#   nohup hrl-edu sweep experiments/causal_learned_space/hess.yaml --out data/seed_tasks/causal_hess --workers 2 &
+#   hrl-edu report --compare causal_learned_space
 name: causal_hess
 algo: hac-reg
 env: CausalDependency-v0

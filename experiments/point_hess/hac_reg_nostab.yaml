@@ -1,7 +1,7 @@
 # hac-reg (HAC in HESS's learned subgoal space phi) on PointFourRooms-v0, with the stability term switched off (stable_coeff = 0).
 # phi is learned every 20 episodes (regularisation.interval; HESS: 100) so that a 25k-step run has several rounds.
 # Everything as in spec_hac_reg.yaml except stable_coeff: the two differ in the stability term alone.
-#   hrl-edu sweep data/hess/spec_hac_reg_nostab.yaml --out data/hess/hac-reg-nostab --workers 1
+#   hrl-edu sweep experiments/point_hess/hac_reg_nostab.yaml --out data/hess/hac-reg-nostab --workers 1
 name: hess-hac-reg-nostab
 algo: hac-reg
 env: PointFourRooms-v0

@@ -7,8 +7,8 @@
 # HESS's schedule is reached at this budget: phi is learned every 100 episodes (8 rounds), lambda rises from 0.001
 # to 0.1 after episode 500. regularisation.c = 10: HESS's triplet interval is the high level's interval, here
 # H0 = 10 primitive steps per subgoal. Forward models 64x64x64, as in causal_curiosity.yaml. Resumable:
-#   nohup hrl-edu sweep benchmarks/seed_tasks/causal_rchac.yaml --out data/seed_tasks/causal_rchac --workers 2 &
-#   python benchmarks/seed_tasks/summarise.py        # stable_coeff=0 against the first config, Welch intervals
+#   nohup hrl-edu sweep experiments/causal_learned_space/rchac.yaml --out data/seed_tasks/causal_rchac --workers 2 &
+#   hrl-edu report --compare causal_learned_space
 name: causal_rchac
 algo: rchac
 env: CausalDependency-v0

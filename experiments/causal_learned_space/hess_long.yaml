@@ -4,7 +4,7 @@
 # CausalDependency-v0, --preset tuned, 40k env steps, 5 seeds per config; compare the hit rate
 # (l1_subgoal_success) and the success with data/seed_tasks/causal_hess. The 5,000-step config has run (5 seeds; the
 # README's research-questions table); HESS's 50,000 has not. Resumable:
-#   nohup hrl-edu sweep benchmarks/seed_tasks/causal_hess_long.yaml --out data/seed_tasks/causal_hess_long --workers 2 &
+#   nohup hrl-edu sweep experiments/causal_learned_space/hess_long.yaml --out data/seed_tasks/causal_hess_long --workers 2 &
 name: causal_hess_long
 algo: hac-reg
 env: CausalDependency-v0

@@ -4,7 +4,7 @@
 # 40 updates of 256 after every 100 env steps (0.4 updates per step); gamma 0.98 (baselines: 1 - 1/T = 0.99 at
 # this task's T = 100). Facts of that recipe: docs/reference.md section 6. 3 seeds, 150k env steps (the shipped
 # runs were started for 300k, as their config.json says, and stopped at 150k once the target was met).
-#   nohup hrl-edu sweep benchmarks/seed_tasks/push.yaml --out data/seed_tasks/push --workers 3 &
+#   nohup hrl-edu sweep experiments/seed_tasks/push.yaml --out data/seed_tasks/push --workers 3 &
 #   hrl-edu report data/seed_tasks/push --threshold 0.5
 name: push
 algo: ddpg-her

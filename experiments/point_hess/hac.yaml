@@ -1,5 +1,5 @@
 # HAC on PointFourRooms-v0 with the env's hand-designed subgoal space: the baseline of the learned-space question.
-#   hrl-edu sweep data/hess/spec_hac.yaml --out data/hess/hac --workers 1
+#   hrl-edu sweep experiments/point_hess/hac.yaml --out data/hess/hac --workers 1
 name: hess-baseline-hac
 algo: hac
 env: PointFourRooms-v0

@@ -1,0 +1,29 @@
+name: causal_learned_space
+question: Does the hybrid learned subgoal space (HESS's representation and stability term, with HAC's sparse
+  low-level hit test) help 2-level HAC and curious HAC on CausalDependency-v0, and do the stability term and longer
+  representation rounds matter?
+tutorial: "07"
+regime: At the ceiling for HAC (see causal_curiosity). hac-reg here is a hybrid, not HESS - its low level is trained
+  on HAC's sparse hit test, not HESS's dense reward in the learned space, and RCHAC's anchors are ranked by the
+  critic, not by the triplet loss.
+sweeps:
+  hess: {spec: hess.yaml, runs: data/seed_tasks/causal_hess}
+  hess_long: {spec: hess_long.yaml, runs: data/seed_tasks/causal_hess_long}
+  rchac: {spec: rchac.yaml, runs: data/seed_tasks/causal_rchac}
+  curiosity: {runs: data/seed_tasks/causal_curiosity, from: causal_curiosity}
+arms:
+  hac: curiosity/curiosity.eta=1.0
+  chac: curiosity/curiosity.signal=surprise
+  hac_reg: hess/default
+  hac_reg_5000_steps: hess_long/regularisation.steps_per_update=5000
+  rchac: rchac/regularisation.stable_coeff=0.1
+  rchac_no_stability: rchac/regularisation.stable_coeff=0
+protocol:
+  metric: eval_success_rate
+  seeds: 5
+  last: 3
+  comparisons:
+    - [hac_reg, hac]
+    - [rchac, chac]
+    - [rchac, rchac_no_stability]
+    - [hac_reg_5000_steps, hac_reg]

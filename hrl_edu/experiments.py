@@ -15,7 +15,7 @@ An experiment is ``experiments/<name>/spec.yaml``::
       hac: {runs: data/causal_regime/causal2, from: causal_regime}         # ... or another experiment's runs,
       old: {runs: data/x/runs, made_by: "python benchmarks/x.py ..."}      # ... or runs a script made
     arms:                                   # optional names: arm -> sweep/run name without its _s<seed>
-      surprise: main/curiosity.signal=surprise
+      surprise: main/curiosity.signal=surprise           # (or a list of them: one arm's seeds from two sweeps)
     protocol:
       metric: eval_success_rate             # the score of an evaluation
       budget: 40000                         # env steps every run must reach; a run cut short is left out
@@ -332,11 +332,14 @@ def _arm_runs(spec: dict, folder: Path) -> dict[str, tuple[str, list[Path]]]:
     aliases = spec.get("arms") or {}
     arms: dict[str, list[Path]] = {}
     if aliases:
-        for arm, ref in aliases.items():
-            if "/" not in ref or ref.split("/", 1)[0] not in spec["sweeps"]:
-                raise ExperimentError(f"{folder / 'spec.yaml'}: arm {arm!r} = {ref!r} is not SWEEP/RUN-NAME with "
-                                      f"a sweep of {sorted(spec['sweeps'])}")
-            arms[arm] = (ref.split("/", 1)[0], found.get(ref, []))
+        for arm, refs in aliases.items():
+            refs = refs if isinstance(refs, list) else [refs]
+            for ref in refs:
+                if not isinstance(ref, str) or "/" not in ref or ref.split("/", 1)[0] not in spec["sweeps"]:
+                    raise ExperimentError(f"{folder / 'spec.yaml'}: arm {arm!r}: {ref!r} is not SWEEP/RUN-NAME with "
+                                          f"a sweep of {sorted(spec['sweeps'])}")
+            sweeps = {ref.split("/", 1)[0] for ref in refs}
+            arms[arm] = (sorted(sweeps)[0], [r for ref in refs for r in found.get(ref, [])])
     else:
         arms = {(k.split("/", 1)[1] if len(spec["sweeps"]) == 1 else k): (k.split("/", 1)[0], v)
                 for k, v in found.items()}

@@ -9,5 +9,5 @@ algo: hac
 env: CausalDependency2-v0
 preset: tuned
 steps: 100000
-seeds: 5
+seeds: [0, 1, 2]   # seeds 3 and 4: causal2_late.yaml, in a second process
 overrides: {time_scales: [10, 10], updates_per_episode: 40, ddpg.normalise_inputs: true, eval_every: 5000}

@@ -8,9 +8,10 @@ regime: On the one-button task (CausalDependency-v0) HAC alone ends at 0.75-1.00
   and three-button tasks for 1,000 episodes each.
 sweeps:
   causal2: {spec: causal2.yaml, runs: data/causal_regime/causal2}
+  causal2_late: {spec: causal2_late.yaml, runs: data/causal_regime/causal2_late}
   causal3: {spec: causal3.yaml, runs: data/causal_regime/causal3}
 arms:
-  hac_2_buttons: causal2/default
+  hac_2_buttons: [causal2/default, causal2_late/default]
   hac_3_buttons: causal3/default
 protocol:
   metric: eval_success_rate

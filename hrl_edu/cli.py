@@ -159,7 +159,7 @@ def main(argv: list[str] | None = None) -> int:
     rp = sub.add_parser("report", help="statistics over seeds, curves and steps-to-threshold for a dir of runs")
     rp.add_argument("run_dir", nargs="?", help="a sweep directory, or any directory of run directories")
     rp.add_argument("--compare", metavar="NAME", default=None,
-                    help="an experiment (experiments/NAME): its verdicts by the protocol, and its README rewritten")
+                    help="an experiment (experiments/NAME, or 'all'): its verdicts by the protocol, and its README rewritten")
     rp.add_argument("--no-write", action="store_true", help="with --compare: print only, leave the README")
     rp.add_argument("--out", default=None, help="where to write report.csv and the plots (default: run_dir)")
     rp.add_argument("--metric", action="append", default=None, help="metric columns (default: eval_success_rate, eval_return)")
@@ -253,6 +253,12 @@ def main(argv: list[str] | None = None) -> int:
 
             if args.run_dir is not None:
                 raise ValueError(f"give a run directory ({args.run_dir}) or --compare NAME, not both")
+            if args.compare == "all":
+                for name in experiments.experiment_names():
+                    print(experiments.format_compare(experiments.load_experiment(name)) + "\n")
+                if not args.no_write:
+                    print("wrote " + ", ".join(str(p) for p in experiments.write_all()))
+                return 0
             exp = experiments.load_experiment(args.compare)
             print(experiments.format_compare(exp))
             if not args.no_write:

@@ -506,6 +506,7 @@ def plot(exp: Experiment, path: Path | None = None) -> Path | None:
     """Learning curves of every arm's finished runs (mean over seeds, +- one sd) into ``path`` (default
     ``experiments/NAME/curves.png``); None when no arm has a finished run."""
     import matplotlib
+    import matplotlib.ticker
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -520,6 +521,8 @@ def plot(exp: Experiment, path: Path | None = None) -> Path | None:
     fig, ax = plt.subplots(figsize=(7.5, 4))
     plots.learning_curves(groups, exp.protocol["metric"], ax=ax, spread="std")
     ax.set_ylabel(exp.protocol["metric"].replace("_", " "))
+    ax.set_xlabel("env steps")
+    ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda x, _: f"{x / 1000:g}k"))
     ax.set_title(f"{exp.name}: mean over seeds, band +- 1 sd")
     ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=8)
     fig.tight_layout()
@@ -572,6 +575,52 @@ def write_readme(exp: Experiment) -> Path:
     path = exp.folder / "README.md"
     path.write_text(readme(exp, fig))
     return path
+
+
+def answer(exp: Experiment, row: dict) -> str:
+    """One comparison's answer in words: the verdict on both endpoints, with the numbers."""
+    both = [r for r in exp.comparisons if r["a"] == row["a"] and r["b"] == row["b"]]
+    parts = []
+    for r in both:
+        v = r["verdict"] if r["verdict"] == "inconclusive" else f"**{r['verdict']}**"
+        parts.append(f"{r['endpoint']} {_f(r['difference'], sign=True)} [{_f(r['lo'], sign=True)}, "
+                     f"{_f(r['hi'], sign=True)}] {v}")
+    return "; ".join(parts)
+
+
+def index(names: list[str] | None = None) -> str:
+    """experiments/README.md: every experiment's question, where it stands, and each comparison's answer."""
+    names = names or experiment_names()
+    out = ["# Experiments", "",
+           "One folder per research question: `spec.yaml` (its sweeps, arms and protocol) and `README.md` (its "
+           "tables and figure, made from the runs in `data/` by `hrl-edu report --compare NAME`). Every verdict "
+           "follows one protocol (`hrl_edu/experiments.py`): a fixed budget with every seed run to the end, the "
+           "sustained score (mean of a run's last 3 evaluations) beside the mean over evaluations, Welch's 95% "
+           "interval, >= 5 finished seeds per arm and Holm's adjustment across each experiment's family of "
+           "comparisons. `hrl-edu report --compare all` rewrites every README and this page.", "",
+           "| experiment | question | tutorial | arms (finished / runs) | answers: a - b, endpoint, difference [Welch 95%] verdict (Holm) |",
+           "| --- | --- | --- | --- | --- |"]
+    for name in names:
+        exp = load_experiment(name)
+        arms = ", ".join(f"{a} {sum(r.complete for r in rs)}/{len(rs)}" for a, rs in exp.arms.items())
+        seen, answers = set(), []
+        for row in exp.comparisons:
+            if (row["a"], row["b"]) in seen:
+                continue
+            seen.add((row["a"], row["b"]))
+            answers.append(f"{row['a']} - {row['b']}: {answer(exp, row)}")
+        answers += [_target_text(t) for t in exp.targets]
+        q = " ".join(exp.spec["question"].split())
+        out.append(f"| [{name}]({name}/README.md) | {q} | {exp.spec.get('tutorial', '-')} | {arms} | "
+                   f"{'<br>'.join(answers) or '-'} |")
+    return "\n".join(out) + "\n"
+
+
+def write_all() -> list[Path]:
+    """Rewrite every experiment's README and the index; returns the files written."""
+    paths = [write_readme(load_experiment(n)) for n in experiment_names()]
+    (EXPERIMENTS / "README.md").write_text(index())
+    return [*paths, EXPERIMENTS / "README.md"]
 
 
 def run(name: str | Path, workers: int | None = None, only: str | None = None, progress: bool = True) -> dict:

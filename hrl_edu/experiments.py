@@ -16,6 +16,7 @@ An experiment is ``experiments/<name>/spec.yaml``::
       old: {runs: data/x/runs, made_by: "python benchmarks/x.py ..."}      # ... or runs a script made
     arms:                                   # optional names: arm -> sweep/run name without its _s<seed>
       surprise: main/curiosity.signal=surprise           # (or a list of them: one arm's seeds from two sweeps)
+    instruments: [l1_subgoal_success]       # optional: metrics.csv columns shown per arm (mean of the last evaluations)
     protocol:
       metric: eval_success_rate             # the score of an evaluation
       budget: 40000                         # env steps every run must reach; a run cut short is left out
@@ -64,7 +65,7 @@ ROOT = Path(__file__).resolve().parent.parent
 EXPERIMENTS = ROOT / "experiments"
 ENDPOINTS = ("sustained", "mean")
 ENDPOINT_TEXT = {"sustained": "sustained (mean of the last evaluations)", "mean": "mean over evaluations"}
-SPEC_KEYS = ("name", "question", "tutorial", "regime", "sweeps", "arms", "protocol", "notes")
+SPEC_KEYS = ("name", "question", "tutorial", "regime", "sweeps", "arms", "protocol", "instruments", "notes")
 SWEEP_KEYS = ("spec", "runs", "from", "made_by")
 PROTOCOL_KEYS = ("metric", "budget", "seeds", "last", "level", "target", "comparisons")
 TARGET_KEYS = ("arm", "score", "seeds")
@@ -174,6 +175,8 @@ class RunScore:
     commit: str = "unknown"
     in_progress: bool = False
     """its sweep's manifest says it is still pending or running (not finished, not cut short)"""
+    instruments: dict[str, float] = field(default_factory=dict)
+    """the spec's instrument columns, each the mean of the run's last ``last`` evaluations (NaN where absent)"""
 
 
 @dataclass
@@ -358,7 +361,7 @@ def _statuses(run: Path) -> dict[str, str]:
         return {}
 
 
-def score_run(run: Path, metric: str, budget: int, last: int) -> RunScore:
+def score_run(run: Path, metric: str, budget: int, last: int, instruments=()) -> RunScore:
     from hrl_edu.train import read_metrics
 
     try:
@@ -379,7 +382,8 @@ def score_run(run: Path, metric: str, budget: int, last: int) -> RunScore:
     return RunScore(run=run, seed=_seed_of(run), last_step=last_step, complete=last_step >= budget,
                     sustained=sustained(v, last), mean=float(v.mean()), final=float(v[-1]), n_evals=len(v),
                     commit=commit, in_progress=last_step < budget and _statuses(run).get(run.name) in
-                    ("pending", "running", "interrupted"))
+                    ("pending", "running", "interrupted"),
+                    instruments={k: sustained([r.get(k, float("nan")) for r in rows], last) for k in instruments})
 
 
 def load_experiment(name: str | Path) -> Experiment:
@@ -389,7 +393,10 @@ def load_experiment(name: str | Path) -> Experiment:
              "comparisons": [], **spec["protocol"]}
     budgets = _budgets(spec, folder)
     found = _arm_runs(spec, folder)
-    arms = {arm: [score_run(r, proto["metric"], budgets[sw], proto["last"]) for r in runs]
+    instruments = spec.get("instruments") or []
+    if not isinstance(instruments, list) or not all(isinstance(k, str) for k in instruments):
+        raise ExperimentError(f"{folder / 'spec.yaml'}: instruments is a list of metrics.csv columns; got {instruments!r}")
+    arms = {arm: [score_run(r, proto["metric"], budgets[sw], proto["last"], instruments) for r in runs]
             for arm, (sw, runs) in found.items()}
     exp = Experiment(name=spec.get("name", folder.name), folder=folder, spec=spec, protocol=proto, arms=arms,
                      budgets={arm: budgets[sw] for arm, (sw, _) in found.items()})
@@ -454,6 +461,23 @@ def arm_table(exp: Experiment) -> list[str]:
         if cut:
             status += " (cut short: " + ", ".join(f"s{r.seed} at {r.last_step // 1000}k" for r in cut) + ")"
         rows.append(f"| {arm} | {exp.budgets[arm] // 1000}k | {status} | {cells[0]} | {cells[1]} | {cells[2]} | {cells[3]} |")
+    return rows
+
+
+def instrument_table(exp: Experiment) -> list[str]:
+    """Markdown rows: per arm, each instrument's mean over finished runs (of each run's last evaluations)."""
+    keys = exp.spec.get("instruments") or []
+    if not keys:
+        return []
+    rows = ["| arm | " + " | ".join(f"`{k}`" for k in keys) + " |", "| --- |" + " --- |" * len(keys)]
+    for arm, runs in exp.arms.items():
+        done = [r for r in runs if r.complete]
+        cells = []
+        for k in keys:
+            v = np.array([r.instruments.get(k, float("nan")) for r in done], dtype=float)
+            v = v[~np.isnan(v)]
+            cells.append(f"{v.mean():.2f} ({' / '.join(f'{x:.2f}' for x in v)})" if len(v) else "-")
+        rows.append(f"| {arm} | " + " | ".join(cells) + " |")
     return rows
 
 
@@ -549,6 +573,10 @@ def readme(exp: Experiment, figure: Path | None = None) -> str:
     out += ["## Arms", ""] + arm_table(exp) + [""]
     if exp.comparisons:
         out += ["## Comparisons", ""] + comparison_table(exp) + [""]
+    if spec.get("instruments"):
+        out += ["## Instruments", "", f"Each run's mean over its last {p['last']} evaluations, averaged over the "
+                "arm's finished runs (per seed in brackets); tutorial 09 explains each column.", ""]
+        out += instrument_table(exp) + [""]
     if exp.targets:
         out += ["## Targets", ""] + [f"- {_target_text(t)}" for t in exp.targets] + [""]
     if figure is not None:

@@ -11,6 +11,7 @@ arms:
   normalised_action_l2: main/ddpg.normalise_inputs=true_ddpg.action_l2=1.0_ddpg.action_penalty=action
   normalised_preactivation_l2: main/ddpg.normalise_inputs=true_ddpg.action_l2=1.0_ddpg.action_penalty=preactivation
   normalised_q_slack: main/ddpg.normalise_inputs=true_ddpg.q_slack=0.1
+instruments: [l0_sat, l0_q_sens, l0_logit_out6]
 protocol:
   metric: eval_success_rate
   seeds: 5

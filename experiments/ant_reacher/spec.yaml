@@ -14,6 +14,7 @@ arms:
   d_absolute_subgoals: attribution/d_absolute_subgoals
   e_light_body: attribution/e_light_body
   f_40_updates: attribution/f_40_updates
+instruments: [l1_subgoal_success, l0_sat, l0_q_sens, l0_r0_hg]
 protocol:
   metric: eval_success_rate
   seeds: 5

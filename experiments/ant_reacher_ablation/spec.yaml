@@ -11,6 +11,7 @@ arms:
   l0_goals_within_attempt: main/l0_goal_horizon=0
   l0_40_updates: main/l0_updates_per_episode=40
   hac_subgoals_xyz_v: main/env.subgoal=xyz_v
+instruments: [l1_subgoal_success, l0_sat, l0_r0_hg]
 protocol:
   metric: eval_success_rate
   seeds: 5

@@ -18,6 +18,7 @@ arms:
   hac_reg_5000_steps: hess_long/regularisation.steps_per_update=5000
   rchac: rchac/regularisation.stable_coeff=0.1
   rchac_no_stability: rchac/regularisation.stable_coeff=0
+instruments: [l1_subgoal_success, phi_drift]
 protocol:
   metric: eval_success_rate
   seeds: 5

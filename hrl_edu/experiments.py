@@ -313,6 +313,11 @@ def _budgets(spec: dict, folder: Path) -> dict[str, int]:
             from hrl_edu import sweep
 
             b = sweep.load_spec(folder / sw["spec"], check=False).steps
+        if b is None and "from" in sw:  # the experiment that made these runs knows their budget
+            src, src_folder = read_spec(sw["from"])
+            same = [k for k, v in src["sweeps"].items() if v["runs"] == sw["runs"]]
+            if same:
+                b = _budgets(src, src_folder)[same[0]]
         if b is None and (ROOT / sw["runs"] / "manifest.json").exists():
             b = json.loads((ROOT / sw["runs"] / "manifest.json").read_text())["spec"]["steps"]
         if b is None:

@@ -36,6 +36,19 @@ then equals the constant control :math:`r_c = -1` up to noise. An all-time min/m
 ``window`` errors (this batch included): the range follows the model as it learns, so :math:`r_c` keeps ranking
 transitions by how surprising they are *now*.
 
+**Controls** (``signal``): each keeps CHAC's rescaling :math:`\eta r_e + (1-\eta) r_c` and changes only
+where :math:`r_c` comes from, so a difference to ``surprise`` is the surprise's *pairing with transitions*:
+
+* ``constant``: :math:`r_c = -1`, no forward model (matches the range's floor, not the surprise's mean);
+* ``matched``: the forward model trains and computes the surprise :math:`r_c^{s}` of the batch as usual, but the
+  agent gets :math:`r_c = \mu + \sigma\,\xi`, :math:`\xi \sim \mathcal N(0, 1)` i.i.d., with :math:`\mu,
+  \sigma` the mean and standard deviation of this batch's :math:`r_c^{s}`: the same mean and spread as the
+  surprise, independent of the transition (not clipped, so both moments match; a draw may leave [-1, 0]);
+* ``shuffled``: :math:`r_c = r_c^{s}_{\pi(k)}` for a random permutation :math:`\pi` of the batch: the very
+  same values (identical distribution), their pairing with transitions destroyed.
+
+Every signal but ``constant`` works with either normalisation (the range is updated from the real errors).
+
 Pseudocode, per level update (plugged into :meth:`hrl_edu.hac.HAC.update` as a reward hook)::
 
     e  = prediction_error(f_i(s, a), s')          # no gradient
@@ -57,7 +70,7 @@ from hrl_edu import train as _train
 from hrl_edu.nets import mlp
 
 APPLY_TO = ("all", "no_penalty")
-SIGNALS = ("surprise", "constant")
+SIGNALS = ("surprise", "constant", "matched", "shuffled")
 NORMALISATIONS = ("window", "minmax")
 
 
@@ -85,6 +98,19 @@ def mix(r_extrinsic, r_curiosity, eta: float) -> np.ndarray:
     if eta == 1.0:
         return r_e.copy()
     return (eta * r_e + (1.0 - eta) * np.asarray(r_curiosity, dtype=np.float32)).astype(np.float32)
+
+
+def control(r_surprise, signal: str, rng: np.random.Generator) -> np.ndarray:
+    """The r_c the agent gets from a batch's surprise ``r_surprise`` (B,) under ``signal`` (module docstring):
+    ``surprise`` itself, ``matched`` = mean + std * N(0, 1) draws of its moments, ``shuffled`` = a permutation."""
+    r = np.asarray(r_surprise, dtype=np.float64)
+    if signal == "surprise":
+        return r
+    if signal == "matched":
+        return r.mean() + r.std() * rng.standard_normal(r.shape)
+    if signal == "shuffled":
+        return r[rng.permutation(r.size)]
+    raise ValueError(f"signal {signal!r} has no surprise to transform; allowed: surprise, matched, shuffled")
 
 
 class RunningMinMax:
@@ -170,7 +196,10 @@ class CuriosityConfig:
     """``window`` only: e_lo, e_hi are the trim and 1 - trim quantiles (0 = the window's min and max)."""
     signal: str = "surprise"
     """``surprise``: r_c from the forward model (CHAC). ``constant``: r_c = -1 always and no forward model is
-    trained, a control: it keeps CHAC's rescaling of the reward (eta r_e - (1 - eta)) without the surprise."""
+    trained, a control: it keeps CHAC's rescaling of the reward (eta r_e - (1 - eta)) without the surprise.
+    ``matched``: Gaussian draws with this batch's surprise mean and std, independent of the transitions.
+    ``shuffled``: this batch's surprise values in a random order (a permutation within the batch). Both train
+    the forward model as ``surprise`` does (see the module docstring)."""
 
     def __post_init__(self):
         self.hidden = tuple(self.hidden)
@@ -209,6 +238,7 @@ class Curiosity:
             torch.manual_seed(seed)
             self.model = ForwardModel(obs_dim, act_dim, cfg.hidden)
         self.opt = torch.optim.Adam(self.model.parameters(), lr=cfg.lr)
+        self.rng = np.random.default_rng([seed, 3001])  # the controls' draws: their own stream
         if cfg.normalisation == "window":
             self.minmax: RunningMinMax | WindowRange = WindowRange(cfg.window, cfg.window_trim)
         else:
@@ -229,7 +259,7 @@ class Curiosity:
         else:
             err = self.error(batch["obs"], batch["action"], batch["next_obs"])
             self.minmax.update(err)
-            r_c = normalise(err, self.minmax.lo, self.minmax.hi)
+            r_c = control(normalise(err, self.minmax.lo, self.minmax.hi), self.config.signal, self.rng)
         mixed = mix(batch["reward"], r_c, self.config.eta)
         if self.config.apply_to == "no_penalty" and penalty_mask is not None:
             mixed[penalty_mask] = np.asarray(batch["reward"])[penalty_mask]
@@ -249,7 +279,8 @@ class Curiosity:
         return float(loss.item())
 
     def state_dict(self) -> dict:
-        return {"model": self.model.state_dict(), "opt": self.opt.state_dict(), "minmax": self.minmax.state_dict()}
+        return {"model": self.model.state_dict(), "opt": self.opt.state_dict(), "minmax": self.minmax.state_dict(),
+                "rng": self.rng.bit_generator.state}
 
     def load_state_dict(self, s: dict) -> None:
         saved = "window" if "buf" in s["minmax"] else "minmax"
@@ -259,6 +290,8 @@ class Curiosity:
         self.model.load_state_dict(s["model"])
         self.opt.load_state_dict(s["opt"])
         self.minmax.load_state_dict(s["minmax"])
+        if "rng" in s:  # saved before the controls existed: nothing drawn yet
+            self.rng.bit_generator.state = s["rng"]
 
 
 # ------------------------------------------------------------------------------------------------

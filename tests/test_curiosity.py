@@ -166,3 +166,48 @@ def test_a_run_saved_before_the_window_normalisation_loads_as_it_was_made():
     assert run.sections["curiosity"].normalisation == "minmax"
     assert run.sections["regularisation"].stable_reduce == "sum"
     assert run.sections["hac_reg"].novelty == "visits"
+
+
+def _surprise_and_control(signal, normalisation, n=4096):
+    """r_c of one fixed batch from twin forward models (same seed): the surprise itself and the ``signal`` control."""
+    b = _batch(np.random.default_rng(7), n=n)
+    out = {}
+    for sig in ("surprise", signal):
+        cur = Curiosity(4, 2, CuriosityConfig(eta=0.0, hidden=(16,), signal=sig, normalisation=normalisation,
+                                              window=n), capacity=10 * n, seed=3)
+        out[sig], _ = cur.reward(b)  # eta = 0: the mixed reward is r_c itself
+    return out["surprise"], out[signal]
+
+
+@pytest.mark.parametrize("normalisation", ["window", "minmax"])
+def test_matched_control_has_the_surprise_moments_but_not_its_pairing(normalisation):
+    surprise, matched = _surprise_and_control("matched", normalisation)
+    assert surprise.std() > 0.05  # a signal with spread to match
+    assert abs(matched.mean() - surprise.mean()) < 0.02
+    assert abs(matched.std() - surprise.std()) < 0.02
+    assert abs(np.corrcoef(matched, surprise)[0, 1]) < 0.1  # independent of the transition
+
+
+@pytest.mark.parametrize("normalisation", ["window", "minmax"])
+def test_shuffled_control_is_a_permutation_of_the_surprise(normalisation):
+    surprise, shuffled = _surprise_and_control("shuffled", normalisation)
+    np.testing.assert_allclose(np.sort(shuffled), np.sort(surprise))  # the same values ...
+    assert np.mean(shuffled != surprise) > 0.9  # ... in another order
+    assert abs(np.corrcoef(shuffled, surprise)[0, 1]) < 0.1
+
+
+@pytest.mark.parametrize("signal", ["matched", "shuffled"])
+def test_controls_train_the_forward_model_and_resume_their_draws(signal):
+    cur = Curiosity(4, 2, CuriosityConfig(hidden=(16,), signal=signal), seed=0)
+    b = _batch(np.random.default_rng(1))
+    before = [p.detach().clone() for p in cur.model.parameters()]
+    assert cur.train_step(b) > 0.0
+    assert any((p != q).any() for p, q in zip(before, cur.model.parameters(), strict=True))
+    twin = Curiosity(4, 2, CuriosityConfig(hidden=(16,), signal=signal), seed=5)
+    twin.load_state_dict(cur.state_dict())
+    np.testing.assert_array_equal(cur.reward(b)[0], twin.reward(b)[0])  # the control's generator resumes too
+
+
+def test_bad_signal_is_refused():
+    with pytest.raises(ValueError, match="signal 'noise' unknown; allowed: surprise, constant, matched, shuffled"):
+        CuriosityConfig(signal="noise")

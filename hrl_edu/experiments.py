@@ -26,6 +26,7 @@ An experiment is ``experiments/<name>/spec.yaml``::
       level: 0.95
       target: {arm: surprise, score: 0.5, seeds: 3}   # optional: "met" = sustained >= score in >= seeds runs
                                                       # (or a list of such targets)
+      baseline: {arm: hac, max_sustained: 0.7, min_mean: 0.05}   # optional: the regime check (below)
       comparisons:                          # the family: Holm-Bonferroni across all of them, both endpoints
         - [surprise, hac]                   # arm a - arm b
 
@@ -37,6 +38,11 @@ comparison and endpoint, the difference of means over seeds gets Welch's interva
 the whole family (comparisons x 2 endpoints) are adjusted by Holm's step-down method. A verdict is ``better`` /
 ``worse`` when the Holm-adjusted p is below ``1 - level`` and each arm has at least ``seeds`` finished runs,
 else ``inconclusive``. The unadjusted interval and p are shown beside the adjusted p.
+
+**The regime.** A comparison can only show an effect either way if its baseline has room above it and learns
+something within the budget. ``baseline`` states the check: the baseline arm's mean sustained score at most
+``max_sustained`` (room above) and its mean over evaluations above ``min_mean`` (it learns); the README reports
+both and whether the question is askable there.
 
 From Python (tutorials, the README's tables)::
 
@@ -67,7 +73,8 @@ ENDPOINTS = ("sustained", "mean")
 ENDPOINT_TEXT = {"sustained": "sustained (mean of the last evaluations)", "mean": "mean over evaluations"}
 SPEC_KEYS = ("name", "question", "tutorial", "regime", "sweeps", "arms", "protocol", "instruments", "notes")
 SWEEP_KEYS = ("spec", "runs", "from", "made_by")
-PROTOCOL_KEYS = ("metric", "budget", "seeds", "last", "level", "target", "comparisons")
+PROTOCOL_KEYS = ("metric", "budget", "seeds", "last", "level", "target", "comparisons", "baseline")
+BASELINE_KEYS = ("arm", "max_sustained", "min_mean")
 TARGET_KEYS = ("arm", "score", "seeds")
 
 
@@ -191,6 +198,8 @@ class Experiment:
     """every arm's budget (env steps)"""
     comparisons: list[dict] = field(default_factory=list)
     targets: list[dict] = field(default_factory=list)
+    regime: dict | None = None
+    """the baseline check: arm, sustained, mean, room (bool), learns (bool), n"""
 
     @property
     def scores(self) -> dict[str, dict[str, np.ndarray]]:
@@ -292,6 +301,9 @@ def read_spec(name: str | Path) -> tuple[dict, Path]:
             raise ExperimentError(f"{path}: protocol.target is {{arm, score, seeds}} or a list of them; got {target!r}")
         if not 0 <= target["score"] <= 1:
             raise ExperimentError(f"{path}: protocol.target.score must be in [0, 1]; got {target['score']!r}")
+    base = proto.get("baseline")
+    if base is not None and (not isinstance(base, dict) or set(base) != set(BASELINE_KEYS)):
+        raise ExperimentError(f"{path}: protocol.baseline is {{arm, max_sustained, min_mean}}; got {base!r}")
     for pair in proto.get("comparisons", []) or []:
         if not (isinstance(pair, list) and len(pair) == 2 and all(isinstance(x, str) for x in pair)):
             raise ExperimentError(f"{path}: a comparison is a pair [arm_a, arm_b]; got {pair!r}")
@@ -417,6 +429,15 @@ def load_experiment(name: str | Path) -> Experiment:
             labels.append({"a": a, "b": b, "endpoint": ep})
     rows = family_verdicts(pairs, proto["level"], proto["seeds"])
     exp.comparisons = [{**lab, **row} for lab, row in zip(labels, rows, strict=True)]
+    base = proto.get("baseline")
+    if base is not None:
+        if base["arm"] not in arms:
+            raise ExperimentError(f"{folder / 'spec.yaml'}: baseline arm {base['arm']!r} is not an arm: {', '.join(arms)}")
+        sc = scores[base["arm"]]
+        sus = float(sc["sustained"].mean()) if len(sc["sustained"]) else float("nan")
+        mean = float(sc["mean"].mean()) if len(sc["mean"]) else float("nan")
+        exp.regime = {**base, "sustained": sus, "mean": mean, "n": len(sc["sustained"]),
+                      "room": bool(sus <= base["max_sustained"]), "learns": bool(mean > base["min_mean"])}
     targets = proto.get("target") or []
     for t in targets if isinstance(targets, list) else [targets]:
         if t["arm"] not in arms:
@@ -512,7 +533,19 @@ def format_compare(exp: Experiment) -> str:
         lines += comparison_table(exp) + [""]
     for t in exp.targets:
         lines.append(f"target: {_target_text(t)}")
+    if exp.regime:
+        lines.append(f"regime: {_regime_text(exp.regime)}")
     return "\n".join(lines)
+
+
+def _regime_text(r: dict) -> str:
+    if not r["n"]:
+        return f"baseline {r['arm']}: no finished run yet"
+    room = "room above it" if r["room"] else f"no room above it (> {r['max_sustained']})"
+    learns = "learns" if r["learns"] else f"does not learn (mean over evaluations <= {r['min_mean']})"
+    ok = r["room"] and r["learns"]
+    return (f"baseline {r['arm']} ({r['n']} finished seeds): sustained {r['sustained']:.2f}, mean over evaluations "
+            f"{r['mean']:.2f}: {room}, {learns} -> {'an effect either way can show here' if ok else 'not a regime that can answer'}")
 
 
 def _target_text(t: dict) -> str:
@@ -584,6 +617,8 @@ def readme(exp: Experiment, figure: Path | None = None) -> str:
         out += instrument_table(exp) + [""]
     if exp.targets:
         out += ["## Targets", ""] + [f"- {_target_text(t)}" for t in exp.targets] + [""]
+    if exp.regime:
+        out += ["## Where the baseline stands", "", _regime_text(exp.regime) + ".", ""]
     if figure is not None:
         out += [f"![learning curves]({figure.name})", ""]
     if spec.get("notes"):

@@ -17,3 +17,4 @@ protocol:
   metric: eval_success_rate
   seeds: 5
   last: 3
+  baseline: {arm: hac_2_buttons, max_sustained: 0.7, min_mean: 0.05}

@@ -11,5 +11,6 @@ protocol:
   metric: eval_success_rate
   seeds: 5
   last: 3
+  baseline: {arm: constant, max_sustained: 0.7, min_mean: 0.05}
   comparisons:
     - [surprise, constant]

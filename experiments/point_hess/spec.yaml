@@ -15,6 +15,7 @@ protocol:
   metric: eval_success_rate
   seeds: 5
   last: 3
+  baseline: {arm: hac, max_sustained: 0.7, min_mean: 0.05}
   comparisons:
     - [hac_reg, hac]
     - [hac_reg, hac_reg_no_stability]

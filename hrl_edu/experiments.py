@@ -33,7 +33,9 @@ An experiment is ``experiments/<name>/spec.yaml``::
 **The protocol.** Every run is scored on two endpoints, always shown side by side: the *sustained score*, the
 mean of its last ``last`` evaluations (what the agent holds at the budget, not its best moment), and the *mean
 over evaluations* (an area under the curve, which also credits learning sooner). A run whose last evaluation is
-below the budget was cut short: it is listed, marked, and left out of every verdict and target. For each
+below the budget was cut short: it is listed, marked, and left out of every verdict and target. A run trained
+past the budget is scored on its evaluations up to the first one at or beyond the budget: the same numbers as a
+run stopped there, since no schedule in training reads the total number of steps. For each
 comparison and endpoint, the difference of means over seeds gets Welch's interval and p-value; the p-values of
 the whole family (comparisons x 2 endpoints) are adjusted by Holm's step-down method. A verdict is ``better`` /
 ``worse`` when the Holm-adjusted p is below ``1 - level`` and each arm has at least ``seeds`` finished runs,
@@ -387,6 +389,9 @@ def score_run(run: Path, metric: str, budget: int, last: int, instruments=()) ->
         raise ExperimentError(f"{run}: {exc}") from None
     if not rows or metric not in rows[0]:
         raise ExperimentError(f"{run}/metrics.csv has no {metric!r} column; it has {sorted(rows[0]) if rows else 'no rows'}")
+    reached = [i for i, r in enumerate(rows) if r["env_steps"] >= budget]
+    if reached:  # trained past the budget: scored on its evaluations up to it (nothing in training reads the total)
+        rows = rows[: reached[0] + 1]
     v = np.array([r[metric] for r in rows], dtype=float)
     last_step = int(rows[-1]["env_steps"])
     commit = "unknown"

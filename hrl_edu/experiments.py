@@ -537,13 +537,13 @@ def format_compare(exp: Experiment) -> str:
     if exp.comparisons:
         lines += comparison_table(exp) + [""]
     for t in exp.targets:
-        lines.append(f"target: {_target_text(t)}")
+        lines.append(f"target: {target_text(t)}")
     if exp.regime:
-        lines.append(f"regime: {_regime_text(exp.regime)}")
+        lines.append(f"regime: {regime_text(exp.regime)}")
     return "\n".join(lines)
 
 
-def _regime_text(r: dict) -> str:
+def regime_text(r: dict) -> str:
     if not r["n"]:
         return f"baseline {r['arm']}: no finished run yet"
     room = "room above it" if r["room"] else f"no room above it (> {r['max_sustained']})"
@@ -553,7 +553,7 @@ def _regime_text(r: dict) -> str:
             f"{r['mean']:.2f}: {room}, {learns} -> {'an effect either way can show here' if ok else 'not a regime that can answer'}")
 
 
-def _target_text(t: dict) -> str:
+def target_text(t: dict) -> str:
     short = t["runs"] - t["n"]
     cut = f" ({short} cut short, not counted)" if short else ""
     return (f"{t['arm']} sustained >= {t['score']} in >= {t['seeds']} seeds at {t['budget']:,} env steps: "
@@ -621,9 +621,9 @@ def readme(exp: Experiment, figure: Path | None = None) -> str:
                 "arm's finished runs (per seed in brackets); tutorial 09 explains each column.", ""]
         out += instrument_table(exp) + [""]
     if exp.targets:
-        out += ["## Targets", ""] + [f"- {_target_text(t)}" for t in exp.targets] + [""]
+        out += ["## Targets", ""] + [f"- {target_text(t)}" for t in exp.targets] + [""]
     if exp.regime:
-        out += ["## Where the baseline stands", "", _regime_text(exp.regime) + ".", ""]
+        out += ["## Where the baseline stands", "", regime_text(exp.regime) + ".", ""]
     if figure is not None:
         out += [f"![learning curves]({figure.name})", ""]
     if spec.get("notes"):
@@ -682,7 +682,7 @@ def index(names: list[str] | None = None) -> str:
                 continue
             seen.add((row["a"], row["b"]))
             answers.append(f"{row['a']} - {row['b']}: {answer(exp, row)}")
-        answers += [_target_text(t) for t in exp.targets]
+        answers += [target_text(t) for t in exp.targets]
         q = " ".join(exp.spec["question"].split())
         out.append(f"| [{name}]({name}/README.md) | {q} | {exp.spec.get('tutorial', '-')} | {arms} | "
                    f"{'<br>'.join(answers) or '-'} |")

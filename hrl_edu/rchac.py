@@ -22,6 +22,23 @@ Write :math:`\bar\phi(s) = \phi(s) / \kappa` for what HAC sees (``latent_scale``
   The hindsight action of a missed subgoal is the offset that *was* achieved,
   :math:`\bar\phi(s') - \bar\phi(s_0)`. With ``relative_subgoals=False`` the top level proposes :math:`z^*`
   itself (a box :math:`[-b, b]^d` that must then cover the latent range).
+* **Level 0's reward** (``low_reward``): ``sparse`` is the hit test above (HAC); ``dense`` is HESS's
+  :math:`r_0 = -0.1\,\lVert \phi(s') - \kappa z^* \rVert_2` in raw latent units
+  (:func:`~hrl_edu.regularisation.dense_reward`, factor ``dense_scale``), so a target out of reach still
+  ranks actions by how close they get. Either way ``terminated`` is the hit test (HAC ends the attempt there).
+  TRAP: HAC bounds level 0's critic to :math:`[-H_0, 0]`; a dense return below :math:`-H_0` is clipped.
+* **Offsets sized to one attempt** (``offsets``): ``box`` takes the action as the offset,
+  :math:`\Delta = a \in [-b, b]^d`. ``measured`` and ``margin`` scale it, :math:`\Delta = \rho a` with
+  :math:`\rho = m R / b` (``reach_multiple`` :math:`m`), so the box edge is :math:`m` times one attempt's reach
+  :math:`R` (phi_bar units): ``measured`` re-measures :math:`R` on the stored trajectories after every phi update
+  (:func:`~hrl_edu.regularisation.attempt_reach` over :math:`H_0` steps, logged as ``phi_attempt_reach``);
+  ``margin`` takes :math:`R = \sqrt{m_{triplet}}/\kappa`, where the triplet loss puts states :math:`c` steps
+  apart. Hindsight actions are :math:`(\bar\phi(s') - \bar\phi(s_0))/\rho`; ``threshold`` stays in phi_bar
+  units (set it below :math:`\rho b`).
+* **Hit rates by who chose the subgoal**: per training episode ``l{top}_hit_policy`` / ``l{top}_hit_active`` and
+  the mean raw-latent miss at the attempt's end (``l{top}_miss_dist_*``); at each evaluation (greedy, so policy
+  subgoals only) ``eval_l{top}_hit_policy`` and ``eval_l{top}_miss_dist_policy`` (through :meth:`HACReg.diagnostics`).
+* **The HESS-faithful set-up** is :data:`HESS_SETUP` (``--set`` overrides); the defaults are this package's.
 * **phi moves, so level 0's rewards are recomputed.** A stored level-0 transition keeps its target
   :math:`z^*` (in the coordinates of the phi of its time); on every sampled batch its reward and ``terminated``
   are recomputed with the *current* :math:`\bar\phi(s')` (a batch hook; ``l0_stale_reward_share`` logs how many
@@ -72,6 +89,8 @@ from hrl_edu import train as _train
 from hrl_edu.envs.base import success_reward
 
 RANKINGS = ("loss", "critic")
+LOW_REWARDS = ("sparse", "dense")
+OFFSETS = ("box", "measured", "margin")
 NOVELTIES = ("future", "visits")
 POTENTIALS = ("hess", "start_all")
 
@@ -119,8 +138,33 @@ class HACRegConfig:
     """Active choice: the chosen point is pushed this far (raw latent) beyond the candidate (HESS: 5)."""
     success_window: int = 10
     """Training episodes in the success rate that sets p_active."""
+    low_reward: str = "sparse"
+    """Level 0's reward for its latent target z*: ``sparse`` (HAC's hit test: 0 when every
+    |phi_bar(s') - z*|_k < threshold, else -1) or ``dense`` (HESS: -dense_scale ||phi(s') - z*||_2 in raw latent
+    units). ``terminated`` is the hit test either way. ``dense`` needs ``recompute_rewards``."""
+    dense_scale: float = 0.1
+    """``dense`` only: the factor of the latent distance (HESS's code: 0.1, on raw latent units)."""
+    offsets: str = "box"
+    """How the top level's action a in [-b, b]^d becomes the offset Delta (module docstring): ``box``: Delta = a
+    (phi_bar units); ``measured``: Delta = rho a with rho = reach_multiple * R / b, R the latent distance one level-0
+    attempt moves on the stored trajectories (:func:`~hrl_edu.regularisation.attempt_reach`, phi_bar units,
+    re-measured after each phi update; rho = 1 before the first); ``margin``: R = sqrt(margin) / latent_scale, the
+    distance the triplet loss sets c steps apart (one attempt's when c = H_0)."""
+    reach_multiple: float = 1.0
+    """``measured`` / ``margin`` only: the box edge b maps to this many attempt reaches."""
 
     def __post_init__(self):
+        if self.low_reward not in LOW_REWARDS:
+            raise ValueError(f"low_reward {self.low_reward!r} unknown; allowed: {', '.join(LOW_REWARDS)}")
+        if self.low_reward == "dense" and not self.recompute_rewards:
+            raise ValueError("low_reward='dense' is computed on sampled batches: it needs recompute_rewards=True")
+        if self.offsets not in OFFSETS:
+            raise ValueError(f"offsets {self.offsets!r} unknown; allowed: {', '.join(OFFSETS)}")
+        if self.offsets != "box" and not self.relative_subgoals:
+            raise ValueError(f"offsets={self.offsets!r} scales offsets: it needs relative_subgoals=True")
+        for name in ("dense_scale", "reach_multiple"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be > 0; got {getattr(self, name)!r}")
         if self.ranking not in RANKINGS:
             raise ValueError(f"ranking {self.ranking!r} unknown; allowed: {', '.join(RANKINGS)}")
         if self.novelty not in NOVELTIES:
@@ -168,6 +212,11 @@ class HACReg(_hac.HAC):
         self._start_of_attempt = None
         self._boundary: deque = deque(maxlen=hr_config.store_size)  # (episode, state) where the top level decided
         self.future_table: dict[tuple, float] = {}
+        self.offset_scale = 1.0  # rho: latent offset per unit of the top level's action (offsets != "box")
+        if hr_config.offsets == "margin":
+            self.offset_scale = self.margin_reach() * hr_config.reach_multiple / hr_config.subgoal_bound
+        self._eval_split: dict[str, list[float]] = {}  # evaluation-time hit counts, read by diagnostics()
+        self._split: dict[str, list[float]] = {}  # this episode's hit counts per kind of subgoal
 
     # ------------------------------------------------------------------ the learned subgoal space
     def _subgoal_space(self, u):
@@ -179,8 +228,13 @@ class HACReg(_hac.HAC):
         z = self.rep(np.atleast_2d(states)) / self.hr.latent_scale
         return z[0] if np.ndim(states) == 1 else z
 
+    def margin_reach(self) -> float:
+        """R of ``offsets="margin"``: sqrt(margin) / latent_scale, the per-dimension RMS distance in phi_bar units
+        that the triplet loss puts between states c steps apart."""
+        return float(np.sqrt(self.rep.config.margin)) / self.hr.latent_scale
+
     def _lower_goal(self, level, action, start):
-        goal = (start + action).astype(np.float32) if self.hr.relative_subgoals else action
+        goal = (start + self.offset_scale * action).astype(np.float32) if self.hr.relative_subgoals else action
         if level == self.config.levels - 1:
             self._attempt_goal = goal  # for the potential, once the attempt is over
             if self._training:
@@ -188,12 +242,20 @@ class HACReg(_hac.HAC):
         return goal
 
     def _achieved_action(self, level, start):
-        return self._sub - start if self.hr.relative_subgoals else self._sub
+        return (self._sub - start) / self.offset_scale if self.hr.relative_subgoals else self._sub
 
     def _run_level(self, i, goal, testing):
         missed = super()._run_level(i, goal, testing)
-        if i == self.config.levels - 2 and self._training and self._attempt_goal is not None:
-            self._attempt_over(self._start_of_attempt)
+        if i == self.config.levels - 2:
+            # the top level's subgoal hit rate, split by who chose the subgoal (read before _attempt_over resets it)
+            kind = "active" if self._attempt_active else "policy"
+            dist = float(np.linalg.norm((self._sub - goal) * self.hr.latent_scale))
+            tally = self._split.setdefault(kind, [0.0, 0.0, 0.0])
+            tally[0] += float(self._status[i])
+            tally[1] += 1.0
+            tally[2] += dist
+            if self._training and self._attempt_goal is not None:
+                self._attempt_over(self._start_of_attempt)
         return missed
 
     def _attempt_over(self, start) -> None:
@@ -228,7 +290,10 @@ class HACReg(_hac.HAC):
         """The active choice's radius in raw latent units (see ``HACRegConfig.radius``)."""
         if self.hr.radius is not None:
             return self.hr.radius
-        return max(self.hr.subgoal_bound * self.hr.latent_scale - self.hr.push, 1e-6)
+        box = self.hr.subgoal_bound * self.offset_scale * self.hr.latent_scale  # the box's half-width, raw units
+        if self.hr.offsets != "box":  # a box of about one attempt is smaller than the push: search half of it
+            return max(box - self.hr.push, 0.5 * box)
+        return max(box - self.hr.push, 1e-6)
 
     def novelty_of(self, z) -> np.ndarray:
         """Novelty of latent points: HESS's future count of their cell (``novelty="future"``; cells without a
@@ -265,7 +330,7 @@ class HACReg(_hac.HAC):
         if z is None:
             return None
         z = z / self.hr.latent_scale
-        return z - self._sub if self.hr.relative_subgoals else z
+        return (z - self._sub) / self.offset_scale if self.hr.relative_subgoals else z
 
     # ------------------------------------------------------------------ the state store
     def _step_env(self, action):
@@ -287,11 +352,23 @@ class HACReg(_hac.HAC):
 
     # ------------------------------------------------------------------ the episode
     def run_episode(self, env, train, seed=None, on_step=None, *, update=True):
+        """HAC's episode (see the module docstring). Extra stats, per episode, for the top level's subgoals chosen
+        by its policy (``policy``) and by the active choice (``active``, training only): ``l{top}_hit_{kind}`` (share
+        reached by level 0) and ``l{top}_miss_dist_{kind}`` (mean raw-latent distance from the target at the
+        attempt's end); evaluation episodes are tallied for :meth:`diagnostics` (``eval_l{top}_*``)."""
         self._attempt_goal, self._attempt_active = None, False
+        self._split: dict[str, list[float]] = {}
         first = self._store_pos
         stats = super().run_episode(env, train, seed=seed, on_step=on_step, update=update)
+        top = self.config.levels - 1
         if not train:
+            for kind, (hit, n, dist) in self._split.items():
+                acc = self._eval_split.setdefault(kind, [0.0, 0.0, 0.0])
+                acc[0], acc[1], acc[2] = acc[0] + hit, acc[1] + n, acc[2] + dist
             return stats
+        for kind, (hit, n, dist) in self._split.items():
+            stats[f"l{top}_hit_{kind}"] = hit / n
+            stats[f"l{top}_miss_dist_{kind}"] = dist / n
         n_new = stats["steps"]
         rows = (first + np.arange(n_new)) % self.hr.store_size
         # counted with the phi of their time, as HESS's counts are; phi's stability keeps old cells meaningful
@@ -306,6 +383,19 @@ class HACReg(_hac.HAC):
         self.reg_stats = {}
         return stats
 
+    def diagnostics(self, n: int = 1024) -> dict[str, float]:
+        """HAC's instruments, plus the top level's subgoal hit rate and final latent miss distance over the
+        evaluation episodes played since the last call (``eval_l{top}_hit_policy``, ``eval_l{top}_miss_dist_policy``;
+        greedy evaluation makes no active choices, so only ``policy`` appears; training splits are in the stats)."""
+        out = super().diagnostics(n)
+        top = self.config.levels - 1
+        for kind, (hit, cnt, dist) in self._eval_split.items():
+            if cnt:
+                out[f"eval_l{top}_hit_{kind}"] = hit / cnt
+                out[f"eval_l{top}_miss_dist_{kind}"] = dist / cnt
+        self._eval_split = {}
+        return out
+
     def update_representation(self) -> dict[str, float]:
         """One round of phi learning on the stored states (slowness + stability, prioritised)."""
         states, goals, eps, order = self._stored()
@@ -318,6 +408,12 @@ class HACReg(_hac.HAC):
                   "phi_drift": out["drift"], "phi_stable_weight": out["stable_weight"]}
         if out["stability_loss"]:
             result["phi_stability_loss"] = float(np.mean(out["stability_loss"][-50:]))
+        # one level-0 attempt's latent reach under the new phi (phi_bar units): the instrument of offsets="measured"
+        reach = reg.attempt_reach(self.phi_bar(states), eps, self.levels[0].H)
+        result["phi_attempt_reach"] = reach
+        if self.hr.offsets == "measured" and reach > 0:
+            self.offset_scale = reach * self.hr.reach_multiple / self.hr.subgoal_bound
+        result["offset_scale"] = self.offset_scale
         return result
 
     def top_values(self, states, goals) -> np.ndarray:
@@ -339,10 +435,14 @@ class HACReg(_hac.HAC):
         if level != 0 or not self.hr.recompute_rewards:
             return None
         achieved = self.phi_bar(batch["next_obs"])
-        r = success_reward(achieved, batch["goal"], self.sub_threshold)
-        stale = float(np.mean(r != batch["reward"]))
-        batch["reward"] = r
-        batch["terminated"] = (r == 0.0).astype(np.float32)
+        hit = success_reward(achieved, batch["goal"], self.sub_threshold)
+        stale = float(np.mean(hit != batch["reward"]))  # stored rewards are the hit test of the phi of their time
+        if self.hr.low_reward == "dense":
+            kappa = self.hr.latent_scale
+            batch["reward"] = reg.dense_reward(achieved * kappa, np.asarray(batch["goal"]) * kappa, self.hr.dense_scale)
+        else:
+            batch["reward"] = hit
+        batch["terminated"] = (hit == 0.0).astype(np.float32)
         return {"stale_reward_share": stale}
 
     def _markers(self):
@@ -350,7 +450,7 @@ class HACReg(_hac.HAC):
 
     # ------------------------------------------------------------------ checkpoints
     def state_dict(self) -> dict:
-        return {**super().state_dict(), "representation": self.rep.state_dict()}
+        return {**super().state_dict(), "representation": self.rep.state_dict(), "offset_scale": self.offset_scale}
 
     def load_state_dict(self, state: dict) -> None:
         if "representation" not in state:
@@ -358,6 +458,7 @@ class HACReg(_hac.HAC):
                              "not hac-reg or rchac")
         super().load_state_dict(state)
         self.rep.load_state_dict(state["representation"])
+        self.offset_scale = float(state.get("offset_scale", 1.0))  # saved before the field: offsets were "box"
 
     def resume_state(self) -> dict:
         states, goals, eps, order = self._stored()
@@ -404,6 +505,15 @@ class RCHAC(HACReg):
             c.load_state_dict(s)
 
 
+#: the ``--set`` overrides of the HESS-faithful set-up of hac-reg (docs/reference.md section 4): HESS's dense
+#: low-level reward, anchors ranked by the triplet loss, the active choice, phi trained 50,000 steps at 1e-4 per
+#: round; offsets scaled to one attempt's measured reach (HESS's own box is far larger, its dense reward makes
+#: distant targets learnable; this package's sparse default cannot)
+HESS_SETUP = {"hac_reg.low_reward": "dense", "hac_reg.dense_scale": "0.1", "hac_reg.ranking": "loss",
+              "hac_reg.active": "true", "hac_reg.offsets": "measured", "regularisation.lr": "1e-4",
+              "regularisation.steps_per_update": "50000"}
+
+
 # ------------------------------------------------------------------------------- registration
 
 def _specs() -> dict[str, _train.AlgoSpec]:
@@ -434,4 +544,5 @@ def _specs() -> dict[str, _train.AlgoSpec]:
 #: what :func:`hrl_edu.train._load_plugins` registers (importing this module registers nothing)
 ALGORITHM_SPECS = _specs()
 
-__all__ = ["HACReg", "HACRegConfig", "RCHAC", "RANKINGS", "NOVELTIES", "POTENTIALS"]
+__all__ = ["HACReg", "HACRegConfig", "RCHAC", "RANKINGS", "NOVELTIES", "POTENTIALS", "LOW_REWARDS", "OFFSETS",
+           "HESS_SETUP"]

@@ -235,22 +235,49 @@ def push_subgoals() -> list[SubGoal]:
     ]
 
 
-#: sub-goal sets by env id (without the ``hrl_edu/`` namespace)
-SUBGOAL_SETS: dict[str, Callable[[], list[SubGoal]]] = {
-    "ArmReach7DoF-v0": reach_subgoals,
-    "ArmPush7DoF-v0": push_subgoals,
+NUDGE, NUDGE_THRESHOLD = 0.08, 0.03  # a short push: 8 cm towards the goal, to within 3 cm
+
+
+def nudge_target(block_xy, goal_xy, step: float = NUDGE) -> np.ndarray:
+    """Block xy moved ``step`` towards the goal, or the goal itself when it is nearer (pure)."""
+    block_xy, goal_xy = np.asarray(block_xy, dtype=np.float64), np.asarray(goal_xy, dtype=np.float64)
+    d = goal_xy - block_xy
+    n = np.linalg.norm(d)
+    return goal_xy.copy() if n <= step else block_xy + step * d / n
+
+
+def graded_push_subgoals() -> list[SubGoal]:
+    """ArmPush7DoF, three sub-goals of growing difficulty for a curriculum to choose among:
+    (0) ``behind`` (fingertip only, as in :func:`push_subgoals`), (1) ``nudge``: the block 8 cm towards the goal
+    (block xy, 3 cm; needs contact but a short push), (2) ``push``: the block to the goal (the task itself).
+
+    With the block >= 10 cm from the goal at the start, ``nudge`` is never reached when its option starts
+    (every direction of an 8 cm move leaves at least one coordinate more than 3 cm away)."""
+    block = lambda obs: np.asarray(obs["observation"])[BLOCK][:2]  # noqa: E731
+    two = push_subgoals()
+    nudge = SubGoal("nudge", 2, lambda obs, goal: nudge_target(block(obs), np.asarray(goal)[:2]), block,
+                    NUDGE_THRESHOLD)
+    return [two[0], nudge, two[1]]
+
+
+#: sub-goal sets by name, then env id (without the ``hrl_edu/`` namespace); ``hsac.subgoals`` picks the name
+SUBGOAL_SETS: dict[str, dict[str, Callable[[], list[SubGoal]]]] = {
+    "default": {"ArmReach7DoF-v0": reach_subgoals, "ArmPush7DoF-v0": push_subgoals},
+    "graded": {"ArmPush7DoF-v0": graded_push_subgoals},
 }
 
 
-def subgoals_for(env: gym.Env) -> list[SubGoal]:
-    """The sub-goal set of a known env, or a ``ValueError`` naming the known ones."""
+def subgoals_for(env: gym.Env, name: str = "default") -> list[SubGoal]:
+    """The sub-goal set ``name`` of a known env, or a ``ValueError`` naming the known ones."""
     env_id = env.spec.id.split("/")[-1] if env.spec is not None else type(env.unwrapped).__name__
-    if env_id not in SUBGOAL_SETS:
+    if name not in SUBGOAL_SETS:
+        raise ValueError(f"hsac: sub-goal set {name!r} unknown; allowed: {', '.join(SUBGOAL_SETS)}")
+    if env_id not in SUBGOAL_SETS[name]:
         raise ValueError(
-            f"hsac: no sub-goal set for {env_id!r}; known: {', '.join(SUBGOAL_SETS)}. "
+            f"hsac: no sub-goal set {name!r} for {env_id!r}; it has: {', '.join(SUBGOAL_SETS[name])}. "
             "Pass HSAC(env, ..., subgoals=[SubGoal(...), ...]) or add one to hsac.SUBGOAL_SETS"
         )
-    return SUBGOAL_SETS[env_id]()
+    return SUBGOAL_SETS[name][env_id]()
 
 
 # -------------------------------------------------------------------------------------------------
@@ -349,8 +376,13 @@ class HSACConfig:
     (intra-option learning; their targets are computed at the option start too). Gradient steps unchanged."""
     meta_gradient_steps: int = 1
     """Updates of the meta-controller per finished option."""
+    subgoals: str = "default"
+    """Which sub-goal set of :data:`SUBGOAL_SETS`: ``default`` (two per arm task) or ``graded`` (ArmPush7DoF:
+    behind / nudge / push, three of growing difficulty, :func:`graded_push_subgoals`)."""
 
     def __post_init__(self):
+        if self.subgoals not in SUBGOAL_SETS:
+            raise ValueError(f"subgoals {self.subgoals!r} unknown; allowed: {', '.join(SUBGOAL_SETS)}")
         if self.shaping not in shaping.FORMS:
             raise ValueError(f"shaping {self.shaping!r} unknown; allowed: {', '.join(shaping.FORMS)}")
         if not 0.0 <= self.curriculum_prob <= 1.0:
@@ -394,7 +426,7 @@ class HSAC:
         self.sub_config = sub_config or SACConfig()
         self.meta_config = meta_config or DiscreteSACConfig()
         obs0, _ = env.reset(seed=seed)  # only to check the sub-goal functions' shapes
-        self.subgoals = check_subgoals(subgoals_for(env) if subgoals is None else subgoals, obs0)
+        self.subgoals = check_subgoals(subgoals_for(env, cfg.subgoals) if subgoals is None else subgoals, obs0)
         self.n = len(self.subgoals)
         s = env.observation_space
         self.obs_dim, self.goal_dim = s["observation"].shape[0], s["desired_goal"].shape[0]

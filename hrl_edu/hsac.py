@@ -94,6 +94,10 @@ Pseudocode of :meth:`HSAC.run_episode` (``train=True``)
         store (s_0 | g, o, R = sum gamma^j r_ext, s | g, terminated, discount = gamma^k) for the meta-controller
         meta_gradient_steps updates of the meta-controller; curriculum.update(o, ...)
 
+Sub-goal sets (``hsac.subgoals``): ``default`` has two per arm task; ``graded`` (ArmPush7DoF) has three of
+growing difficulty, ``behind`` (fingertip only), ``nudge`` (the block 8 cm towards the goal) and ``push`` (the
+task), so that a curriculum has something to choose: with ``curriculum_prob=1`` every training option is its pick.
+
 Only the active sub-controller stores and learns from a step (so ``hsac`` spends as many gradient
 steps as flat SAC). Every step is also valid off-policy data for the *other* sub-controllers (their
 targets are computable): sharing it is the exercise at the end of tutorial 08.

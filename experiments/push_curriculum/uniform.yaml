@@ -1,0 +1,12 @@
+# push_curriculum's HSAC with uniform practice: the same three graded sub-goals, every training option drawn
+# uniformly (curriculum_prob 1 with no curriculum), Ng shaping, 64x64 networks.
+#   hrl-edu sweep experiments/push_curriculum/uniform.yaml --out data/push_curriculum/uniform --workers 2
+name: uniform
+algo: hsac
+env: ArmPush7DoF-v0
+steps: 150000
+seeds: 5
+overrides: {eval_every: 10000, eval_episodes: 20, sac.hidden: [64, 64], meta.hidden: [64, 64], shaping: ng,
+            hsac.subgoals: graded, curriculum_prob: 1.0}
+configs:
+  - {arm: uniform}

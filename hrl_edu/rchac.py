@@ -33,8 +33,8 @@ Write :math:`\bar\phi(s) = \phi(s) / \kappa` for what HAC sees (``latent_scale``
   :math:`R` (phi_bar units): ``measured`` re-measures :math:`R` on the stored trajectories after every phi update
   (:func:`~hrl_edu.regularisation.attempt_reach` over :math:`H_0` steps, logged as ``phi_attempt_reach``);
   ``margin`` takes :math:`R = \sqrt{m_{triplet}}/\kappa`, where the triplet loss puts states :math:`c` steps
-  apart. Hindsight actions are :math:`(\bar\phi(s') - \bar\phi(s_0))/\rho`; ``threshold`` stays in phi_bar
-  units (set it below :math:`\rho b`).
+  apart. Hindsight actions are :math:`(\bar\phi(s') - \bar\phi(s_0))/\rho`, clipped to the box (as HAC's
+  ``subgoal_radius`` clips them); ``threshold`` stays in phi_bar units (set it below :math:`\rho b`).
 * **Hit rates by who chose the subgoal**: per training episode ``l{top}_hit_policy`` / ``l{top}_hit_active`` and
   the mean raw-latent miss at the attempt's end (``l{top}_miss_dist_*``); at each evaluation (greedy, so policy
   subgoals only) ``eval_l{top}_hit_policy`` and ``eval_l{top}_miss_dist_policy`` (through :meth:`HACReg.diagnostics`).
@@ -242,7 +242,13 @@ class HACReg(_hac.HAC):
         return goal
 
     def _achieved_action(self, level, start):
-        return (self._sub - start) / self.offset_scale if self.hr.relative_subgoals else self._sub
+        if not self.hr.relative_subgoals:
+            return self._sub
+        a = (self._sub - start) / self.offset_scale
+        if self.hr.offsets != "box":  # a small rho would blow a long move up far beyond the box (HAC clips to +-R too)
+            b = self.hr.subgoal_bound
+            a = np.clip(a, -b, b)
+        return a
 
     def _run_level(self, i, goal, testing):
         missed = super()._run_level(i, goal, testing)

@@ -61,6 +61,8 @@ def test_margin_offsets_scale_the_action_to_one_attempt_and_back():
     agent._sub = goal  # reached exactly: the hindsight action is the action itself
     np.testing.assert_allclose(agent._achieved_action(1, start), a, rtol=1e-5)
     box, _ = _agent()
+    agent._sub = start + np.array([10.0, 0.0], np.float32)  # moved far beyond the box: clipped to its edge
+    np.testing.assert_allclose(agent._achieved_action(1, start), [agent.hr.subgoal_bound, 0.0], rtol=1e-6)
     box._training = box_training
     assert box.offset_scale == 1.0  # today's default: the action is the offset
     np.testing.assert_allclose(box._lower_goal(1, a, start), start + a)
@@ -134,3 +136,12 @@ def test_bad_values_are_refused():
         rchac.HACRegConfig(offsets="margin", relative_subgoals=False)
     with pytest.raises(ValueError, match="dense_scale must be > 0"):
         rchac.HACRegConfig(dense_scale=0.0)
+
+
+def test_the_hess_setup_overrides_apply():
+    env = train.make_env("PointFourRooms-v0")
+    sections = train._algo("hac-reg").defaults(env, None)
+    train.apply_overrides(sections, train.TrainConfig(), dict(rchac.HESS_SETUP))
+    hr, rg = sections["hac_reg"], sections["regularisation"]
+    assert (hr.low_reward, hr.ranking, hr.active, hr.offsets) == ("dense", "loss", True, "measured")
+    assert (rg.lr, rg.steps_per_update) == (1e-4, 50_000)

@@ -122,14 +122,14 @@ def active_probability(success_rate: float) -> float:
 
 
 def dense_reward(z_next, z_goal, scale: float = 0.1) -> np.ndarray:
-    """HESS's low-level reward in the learned space, :math:`r = -\text{scale} \cdot \lVert z' - g \rVert_2`
+    r"""HESS's low-level reward in the learned space, :math:`r = -\text{scale} \cdot \lVert z' - g \rVert_2`
     (raw latent units; HESS's code: scale 0.1). (B, d), (B, d) -> (B,) float32."""
     d = np.asarray(z_next, dtype=np.float64) - np.asarray(z_goal, dtype=np.float64)
     return (-float(scale) * np.linalg.norm(d, axis=-1)).astype(np.float32)
 
 
 def attempt_reach(z, ep_ids, steps: int) -> float:
-    """How far one attempt of ``steps`` primitive steps moves in latent space, measured on stored trajectories:
+    r"""How far one attempt of ``steps`` primitive steps moves in latent space, measured on stored trajectories:
     the root mean square over pairs (t, t + steps) of the same episode and over the latent dimensions of
     :math:`z_{t+\text{steps}} - z_t`. (N, d), (N,) in time order -> a float (0 when no pair exists)."""
     z, ep_ids = np.asarray(z, dtype=np.float64), np.asarray(ep_ids)

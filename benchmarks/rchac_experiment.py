@@ -49,7 +49,7 @@ def tuned(task: str) -> dict[str, str]:
     """HAC's ``--preset tuned`` values for ``task`` (hrl_edu.hac), as the ``--set`` pairs every variant shares."""
     from hrl_edu import hac
 
-    values = {**hac.PRESETS["tuned"]["hac"], **hac.TASK_PRESETS[task]["tuned"]}
+    values = {**hac.PRESETS["tuned"]["hac"], **hac.task_preset(task, "tuned")}
     values.pop("levels")  # 2, HAC's default
     fmt = {"time_scales": lambda v: ",".join(map(str, v))}
     return {("hac.batch_size" if k == "batch_size" else k): fmt.get(k, str)(v) for k, v in values.items()}

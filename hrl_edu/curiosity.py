@@ -29,9 +29,9 @@ What CHAC's code does (docs/reference.md section 3), and the switches here:
 
 **Why the default is neither** (``normalisation="window"``). CHAC's range is fixed by the *untrained* forward
 model: its first errors are the largest it will ever make, so once it has learned, every error sits near
-:math:`e_{\min}` and :math:`r_c \approx -1` for every transition. Measured on PointFourRooms (seed 0, the
-range of CHAC's code): the mean :math:`r_c` is -0.997 at level 0 from about 10k steps on, a constant, and CHAC
-then equals the constant control :math:`r_c = -1` up to noise. An all-time min/max keeps the same extremes.
+:math:`e_{\min}` and :math:`r_c \approx -1` for every transition: CHAC then equals the constant control
+:math:`r_c = -1` up to noise (docs/reference.md section 8 has the run). An all-time min/max keeps the same
+extremes.
 ``"window"`` takes :math:`e_{lo}, e_{hi}` as the ``window_trim`` and ``1 - window_trim`` quantiles of the last
 ``window`` errors (this batch included): the range follows the model as it learns, so :math:`r_c` keeps ranking
 transitions by how surprising they are *now*.
@@ -66,7 +66,7 @@ import torch
 from torch import nn
 
 from hrl_edu import hac
-from hrl_edu import train as _train
+from hrl_edu.agent import AlgoSpec
 from hrl_edu.nets import mlp
 
 APPLY_TO = ("all", "no_penalty")
@@ -348,7 +348,7 @@ def _build(env, sections, seed):
     return CHAC(env, cfg, sections[cfg.learner], sections["curiosity"], seed=seed)
 
 
-#: what :func:`hrl_edu.train._load_plugins` registers (importing this module registers nothing)
-ALGORITHM_SPECS = {"chac": _train.AlgoSpec(_defaults, _build, default_steps=hac.SPEC.default_steps,
+#: the entries of :data:`hrl_edu.algorithms.ALGORITHMS` this module defines
+ALGORITHM_SPECS = {"chac": AlgoSpec(_defaults, _build, default_steps=hac.SPEC.default_steps,
                                            train_defaults=hac.SPEC.train_defaults,
                                            doc="Curious HAC (Röder et al. 2020): HAC + per-level forward-model curiosity")}

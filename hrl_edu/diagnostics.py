@@ -221,7 +221,7 @@ def diagnose(run_dir: str | Path) -> str:
 
     Raises ``FileNotFoundError`` / ``ValueError`` naming the directory when it has no metrics or no instruments.
     """
-    from hrl_edu.train import read_metrics
+    from hrl_edu.runs import read_metrics
 
     run_dir = Path(run_dir)
     if not (run_dir / "metrics.csv").exists():
@@ -258,7 +258,7 @@ def plot_instruments(runs: dict[str, str | Path], level: int = 0, keys=("eval_su
     """
     import matplotlib.pyplot as plt
 
-    from hrl_edu.train import read_metrics
+    from hrl_edu.runs import read_metrics
 
     if axes is None:
         fig, axes = plt.subplots(1, len(keys), figsize=(3.1 * len(keys), 2.8), constrained_layout=True)

@@ -94,11 +94,9 @@ Greedy evaluation (``train=False``): no noise and no subgoal tests at any level,
 stored; as in Levy's test mode the top level may keep proposing subgoals until the env's
 time limit (``eval_until_timeout``), while training stops it after :math:`H_{top}` subgoals.
 
-What to expect on ``PointFourRooms-v0`` (2 levels, measured): the defaults (no target networks,
-as in the papers) reached 0.8 greedy success in about 60k env steps on one seed but on another
-the level-0 critic saturated at :math:`Q \approx 0` and never recovered; with target networks
-(``ddpg.use_target_networks=true``) six seeds out of six reached 0.8 within 40k-80k steps
-(``tests/test_hac.py``'s learning check uses that).
+What to expect on ``PointFourRooms-v0`` (2 levels): without target networks (the papers' setting) a
+level-0 critic can saturate at :math:`Q \approx 0` and never recover, so hrl-edu's default keeps them
+(``tests/test_hac.py``'s learning check uses that; the seeds' numbers are in docs/reference.md section 8).
 
 Shapes (``S`` = ``obs["observation"]`` size, ``G`` = task goal size, ``U`` = subgoal size,
 ``A`` = env action size)
@@ -130,16 +128,18 @@ CRITICAL traps
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections import defaultdict
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
 from hrl_edu import her, render
-from hrl_edu import train as _train
+from hrl_edu.agent import AlgoSpec, check_goal_env
 from hrl_edu.ddpg import DDPG, DDPGConfig
 from hrl_edu.envs.base import success_reward
 from hrl_edu.envs.contract import contract
@@ -334,7 +334,7 @@ class HACConfig:
 
 
 #: Named hyperparameter sets: {preset: {section: {field: value}}}: the switches where Levy's and CHAC's
-#: code differ, and "tuned" (the learnability runs of tutorial 04); per-task values are in TASK_PRESETS.
+#: code differ, and "tuned" (the learnability runs of tutorial 04); per-task values: :func:`task_preset`.
 PRESETS: dict[str, dict[str, dict]] = {
     # The papers' code: no target networks (Levy's README: "Removed Target Networks").
     "levy": {
@@ -351,9 +351,9 @@ PRESETS: dict[str, dict[str, dict]] = {
         "ddpg": {"use_target_networks": False},
     },
     # The learnability set-up (data/runs/learn_*, tutorial 04): 2 levels, smaller batches and
-    # per-task update counts and time scales in TASK_PRESETS[task]["tuned"]. Unlike "levy"/"chac" it keeps
-    # hrl-edu's default target networks (DDPG tau 0.05; the deviation measured on PointFourRooms, see
-    # _defaults); stated here so the preset does not depend on that default.
+    # per-task update counts and time scales in task_preset(task, "tuned"). Unlike "levy"/"chac" it keeps
+    # hrl-edu's default target networks (DDPG tau 0.05; the deviation is explained in _defaults); stated here
+    # so the preset does not depend on that default.
     "tuned": {
         "hac": {"levels": 2, "batch_size": 256},
         "ddpg": {"use_target_networks": True},
@@ -541,7 +541,7 @@ class _Level:
 
 
 class HAC:
-    """A k-level HAC agent with the interface of :class:`hrl_edu.train.FlatAgent`.
+    """A k-level HAC agent with the interface of :class:`hrl_edu.flat.FlatAgent`.
 
     Parameters
     ----------
@@ -578,7 +578,7 @@ class HAC:
                 f"learner={cfg.learner!r} needs a {cfg_cls.__name__} as learner_config; got {type(learner_config).__name__}"
             )
         _check_template(learner_config, cfg)
-        _train.check_goal_env(env)
+        check_goal_env(env)
         space = env.observation_space
         self.obs_dim = space["observation"].shape[0]
         self.goal_dim = space["desired_goal"].shape[0]
@@ -1111,62 +1111,33 @@ def _check_template(template, cfg: HACConfig) -> None:
 # -------------------------------------------------------------------------------------------------
 
 
-#: Per-task settings of the papers' runs (docs/reference.md sections 1-2), applied on top of PRESETS[preset].
-#: "levy" = Levy's HAC code (design_agent_and_env.py per task), "chac" = CHAC's defaults (27, 27 time scales).
-TASK_PRESETS: dict[str, dict[str, dict]] = {
-    "AntReacher-v0": {
-        "levy": {"levels": 2, "time_scales": (23, 23), "learning_starts_episodes": 25,
-                 "atomic_noise": 0.2, "subgoal_noise": 0.2, "random_action_prob": 0.3},
-        "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
-        # (20, 25): 20 primitive steps per subgoal, 25 subgoals = the 500-step episode. 100 updates of 256
-        # per episode (0.2 per env step). Measured (data/runs/learn_ant_s0, heavy
-        # body, raw inputs): NOT learned, greedy success 0 at all 18 evaluations up to 180k steps; level 0
-        # never reaches a subgoal (its torques saturate at +-1 and the ant stands still; tutorial 04).
-        # The set-up that learns is not a preset, because two of its settings are the env's:
-        # benchmarks/seed_tasks/ant_reacher.yaml (--env-kwarg body=heavy --env-kwarg subgoal=xy, with
-        # ddpg.normalise_inputs, time_scales 50,10, subgoal_radius 2, l0_goal_horizon 100,
-        # l0_updates_per_episode 200; each setting's measured effect in its comments and tutorial 09).
-        "tuned": {"time_scales": (20, 25), "updates_per_episode": 100},
-    },
-    "AntFourRooms-v0": {
-        "levy": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30,
-                 "atomic_noise": 0.2, "subgoal_noise": 0.2, "random_action_prob": 0.3},
-        "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
-    },
-    "UR5Reacher-v0": {
-        "levy": {"levels": 2, "time_scales": (25, 25), "atomic_noise": 0.1, "subgoal_noise": 0.03,
-                 "random_action_prob": 0.2},
-        # Levy's UR5 time scales (25 x 25 = 625 >= the 600-step episode); noise 0.1 on both levels (Levy's
-        # atomic noise; his subgoal noise is 0.03, not tried here). 300 updates of 256 per episode instead of
-        # HAC's 40 of 1024 (0.5 updates per env step): with 40 of 1024 it stayed <= 0.2 greedy
-        # success at 60k steps. Measured (data/runs/learn_ur5_s0, _s1): learned, greedy success 0.85 and 0.50 at
-        # 100k steps, both seeds peaking at 0.85 (at 70k-100k).
-        "tuned": {"time_scales": (25, 25), "atomic_noise": 0.1, "subgoal_noise": 0.1, "updates_per_episode": 300},
-        "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
-    },
-    "CausalDependency-v0": {
-        "chac": {"levels": 2, "time_scales": (27, 27), "learning_starts_episodes": 30},
-        # (10, 5): 10 rod moves of <= 0.05 reach a subgoal 0.5 away (the goal area's diagonal is 0.57); 5
-        # subgoals fill the 50-step episode (button first, then the goal). 20 updates of 256 per 50-step
-        # episode (0.4 updates per env step; UR5's 300 per 600 is 0.5). Measured
-        # (data/runs/learn_causal_s0, raw inputs): NOT learned, greedy success 0-0.05 up to 100k steps; level 0
-        # reaches 0.95 of its subgoals but the top level proposes the caged goal, never the button.
-        # ddpg.normalise_inputs: the rod, goal and button positions vary by +-0.2 around (0.92, 0.25), so raw
-        # inputs are nearly constant to the networks. Measured (data/seed_tasks/causal, 60k steps, 3 seeds
-        # each, benchmarks/seed_tasks/causal.yaml): see data/seed_tasks/README.md.
-        "tuned": {"time_scales": (10, 5), "updates_per_episode": 20, "ddpg": {"normalise_inputs": True}},
-    },
-    "GoalPendulum-v0": {
-        "levy": {"levels": 2, "time_scales": (32, 32), "atomic_noise": 0.1, "subgoal_noise": 0.1,
-                 "random_action_prob": 0.2},
-    },
-}
+#: the per-task values of :data:`PRESETS` (a data file, so the values and their reasons live outside the logic)
+TASK_PRESETS_FILE = Path(__file__).resolve().parent / "settings" / "task_presets.yaml"
+
+
+@functools.cache
+def _task_presets() -> dict:
+    import yaml
+
+    return yaml.safe_load(TASK_PRESETS_FILE.read_text())
+
+
+def task_preset(task: str, preset: str) -> dict:
+    """The per-task values of ``preset`` for ``task`` (``{}`` for a task without any): HAC's fields, and a
+    learner's under its section name (``{"ddpg": {...}}``); lists become tuples, as the config fields are."""
+
+    def tuples(value):
+        if isinstance(value, dict):
+            return {k: tuples(v) for k, v in value.items()}
+        return tuple(value) if isinstance(value, list) else value
+
+    return tuples(_task_presets().get(task, {}).get(preset, {}))
 
 
 def _defaults(env: gym.Env, preset: str | None) -> dict:
-    # DEVIATION from the papers (which drop target networks): measured on PointFourRooms, 2 levels, first greedy
-    # eval >= 0.8 within 80k steps: 6 of 6 seeds with target networks, 3 of 5 without (one level-0 critic
-    # collapsed to Q ~ 0). The faithful setting is `--preset levy` / `chac` or `--set use_target_networks=false`.
+    # DEVIATION from the papers (which drop target networks): without them a level-0 critic can collapse to
+    # Q ~ 0 on PointFourRooms (docs/reference.md section 8). The faithful setting is `--preset levy` / `chac` or
+    # `--set use_target_networks=false`.
     sections = {"hac": HACConfig(), "ddpg": DDPGConfig(use_target_networks=True), "sac": SACConfig()}
     if preset is not None:
         if preset not in PRESETS:
@@ -1176,7 +1147,7 @@ def _defaults(env: gym.Env, preset: str | None) -> dict:
         for section, values in PRESETS[preset].items():
             sections[section] = dataclasses.replace(sections[section], **values)
         task = env.spec.id.split("/")[-1] if getattr(env, "spec", None) else ""
-        task_values = dict(TASK_PRESETS.get(task, {}).get(preset, {}))
+        task_values = task_preset(task, preset)
         for section in ("ddpg", "sac"):  # a task may set learner fields too: {"ddpg": {...}}
             if section in task_values:
                 sections[section] = dataclasses.replace(sections[section], **task_values.pop(section))
@@ -1190,8 +1161,8 @@ def _build(env: gym.Env, sections: dict, seed: int) -> HAC:
     return HAC(env, cfg, sections[cfg.learner], seed=seed)
 
 
-#: what :func:`hrl_edu.train._load_plugins` registers (importing this module registers nothing)
-SPEC = _train.AlgoSpec(
+#: the entries of :data:`hrl_edu.algorithms.ALGORITHMS` this module defines
+SPEC = AlgoSpec(
         _defaults,
         _build,
         default_steps=200_000,

@@ -114,8 +114,9 @@ import gymnasium as gym
 import numpy as np
 
 from hrl_edu import her, render, shaping
-from hrl_edu import train as _train
+from hrl_edu.agent import AlgoSpec
 from hrl_edu.curriculum import CurriculumConfig, DynamicCurriculum
+from hrl_edu.flat import FLAT_SAC
 from hrl_edu.replay import EpisodeReplay, goal_fields
 from hrl_edu.sac import SAC, DiscreteSAC, DiscreteSACConfig, SACConfig
 
@@ -412,7 +413,7 @@ _META_FIELDS = lambda m: {"obs": (m,), "action": (), "reward": (), "next_obs": (
 class HSAC:
     """Meta-controller (discrete SAC) over N goal-conditioned SAC sub-controllers (see the module docstring).
 
-    The agent interface of :class:`hrl_edu.train.FlatAgent`: ``run_episode``, ``act``,
+    The agent interface of :class:`hrl_edu.flat.FlatAgent`: ``run_episode``, ``act``,
     ``state_dict``/``load_state_dict``, ``resume_state``/``load_resume_state``.
     """
 
@@ -667,7 +668,7 @@ PRESETS = {"paper": {"variant": "paper"}, "reverse": {"variant": "reverse"},
            "learning_progress": {"variant": "learning_progress"}}
 
 
-def _spec(curriculum: bool) -> _train.AlgoSpec:
+def _spec(curriculum: bool) -> AlgoSpec:
     name = "hsac-dcl" if curriculum else "hsac"
 
     def defaults(env, preset):
@@ -679,8 +680,8 @@ def _spec(curriculum: bool) -> _train.AlgoSpec:
                 allowed = ", ".join(PRESETS) if curriculum else "none (hsac has no curriculum)"
                 raise ValueError(f"{name}: unknown preset {preset!r}; allowed: {allowed}")
             cur = dataclasses.replace(cur, **PRESETS[preset])
-        # the sub-controllers are flat SAC+HER's learner: the same settings (hrl_edu.train.FLAT_SAC)
-        return {"hsac": HSACConfig(curriculum=curriculum), "sac": SACConfig(**_train.FLAT_SAC),
+        # the sub-controllers are flat SAC+HER's learner: the same settings (hrl_edu.flat.FLAT_SAC)
+        return {"hsac": HSACConfig(curriculum=curriculum), "sac": SACConfig(**FLAT_SAC),
                 "meta": DiscreteSACConfig(hidden=(64, 64), gamma=0.95), "curriculum": cur}
 
     def build(env, sections, seed):
@@ -691,8 +692,8 @@ def _spec(curriculum: bool) -> _train.AlgoSpec:
 
     doc = ("hierarchical SAC, meta-controller over sub-goal SACs, "
            + ("options practised by a dynamic curriculum (HSAC-DCL)" if curriculum else "uniform practice, no curriculum"))
-    return _train.AlgoSpec(defaults, build, default_steps=10_000, doc=doc)
+    return AlgoSpec(defaults, build, default_steps=10_000, doc=doc)
 
 
-#: what :func:`hrl_edu.train._load_plugins` registers (importing this module registers nothing)
+#: the entries of :data:`hrl_edu.algorithms.ALGORITHMS` this module defines
 ALGORITHM_SPECS = {"hsac-dcl": _spec(True), "hsac": _spec(False)}

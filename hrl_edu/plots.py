@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hrl_edu.train import read_metrics
+from hrl_edu.runs import read_metrics
 
 
 def budget_of(run_dir: str | Path) -> Callable[[int], int]:

@@ -85,7 +85,7 @@ import torch
 from hrl_edu import curiosity as _curiosity
 from hrl_edu import hac as _hac
 from hrl_edu import regularisation as reg
-from hrl_edu import train as _train
+from hrl_edu.agent import AlgoSpec
 from hrl_edu.envs.base import success_reward
 
 RANKINGS = ("loss", "critic")
@@ -522,7 +522,7 @@ HESS_SETUP = {"hac_reg.low_reward": "dense", "hac_reg.dense_scale": "0.1", "hac_
 
 # ------------------------------------------------------------------------------- registration
 
-def _specs() -> dict[str, _train.AlgoSpec]:
+def _specs() -> dict[str, AlgoSpec]:
     base = _hac.SPEC
 
     def defaults_reg(env, preset):
@@ -541,13 +541,13 @@ def _specs() -> dict[str, _train.AlgoSpec]:
         return RCHAC(env, cfg, s[cfg.learner], s["regularisation"], s["hac_reg"], s["curiosity"], seed=seed)
 
     common = {"default_steps": base.default_steps, "train_defaults": base.train_defaults}
-    return {"hac-reg": _train.AlgoSpec(defaults_reg, build_reg, doc="HAC in a learned, stable subgoal "
+    return {"hac-reg": AlgoSpec(defaults_reg, build_reg, doc="HAC in a learned, stable subgoal "
                                        "space (HESS's representation, Li et al. 2022)", **common),
-            "rchac": _train.AlgoSpec(defaults_rchac, build_rchac, doc="RCHAC: HAC + HESS's representation "
+            "rchac": AlgoSpec(defaults_rchac, build_rchac, doc="RCHAC: HAC + HESS's representation "
                                      "+ CHAC's curiosity, anchored states ranked by the critic", **common)}
 
 
-#: what :func:`hrl_edu.train._load_plugins` registers (importing this module registers nothing)
+#: the entries of :data:`hrl_edu.algorithms.ALGORITHMS` this module defines
 ALGORITHM_SPECS = _specs()
 
 __all__ = ["HACReg", "HACRegConfig", "RCHAC", "RANKINGS", "NOVELTIES", "POTENTIALS", "LOW_REWARDS", "OFFSETS",

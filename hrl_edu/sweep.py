@@ -277,7 +277,6 @@ def check_spec(spec: Spec) -> None:
 
     from hrl_edu import train
 
-    train._load_plugins()
     if spec.algo not in train.ALGORITHMS:
         close = difflib.get_close_matches(spec.algo, list(train.ALGORITHMS), n=1)
         hint = f" (did you mean {close[0]!r}?)" if close else ""
@@ -493,7 +492,7 @@ def _main_hidden():
 
     Without this a script calling :func:`run_sweep` outside ``if __name__ == "__main__":`` would run again
     in every worker (how ``spawn`` prepares a child). The flip side: an algorithm registered by the script
-    itself is unknown to the workers; register it in an importable module (see ``train.PLUGINS``).
+    itself is unknown to the workers; add it to :data:`hrl_edu.algorithms.ALGORITHMS`.
     """
     main = sys.modules.get("__main__")
     saved = {k: main.__dict__[k] for k in ("__file__", "__spec__") if main is not None and k in main.__dict__}
@@ -717,7 +716,7 @@ def _prepare_manifest(spec: Spec, out: Path, jobs: list[Job]) -> dict:
         "spec": asdict(spec),
         "created": (old or {}).get("created", _now()),
         "updated": _now(),
-        "hrl_edu_version": train._version(),
+        "hrl_edu_version": train.runs.package_version(),
         "commit": train.git_commit(),
         "backend": (old or {}).get("backend"),
         "runs": runs,

@@ -560,7 +560,6 @@ def test_two_level_hac_learns_four_rooms():
 def test_task_presets_reproduce_the_papers_setups():
     from hrl_edu import train as _train
 
-    _train._load_plugins()
     spec = _train.ALGORITHMS["hac"]
     env = _train.make_env("AntFourRooms-v0")
     levy = spec.defaults(env, "levy")

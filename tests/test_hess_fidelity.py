@@ -127,21 +127,14 @@ def test_the_default_search_radius_keeps_active_choices_inside_the_action_box():
     assert np.abs(z / kappa).max() > b
 
 
-def test_a_taken_algorithm_name_is_refused_unless_replaced():
-    train._load_plugins()
-    spec = train.ALGORITHMS["hac-reg"]
-    train.register("hac-reg", spec)  # the same spec again: nothing to refuse
-    with pytest.raises(ValueError, match="already registered"):
-        train.register("hac-reg", train.AlgoSpec(spec.defaults, spec.build))
-    train.register("hac-reg", rchac.ALGORITHM_SPECS["hac-reg"], replace=True)
+def test_the_algorithm_table_is_read_only_and_names_each_module_spec():
+    assert train.ALGORITHMS["hac-reg"] is rchac.ALGORITHM_SPECS["hac-reg"]
+    with pytest.raises(TypeError):
+        train.ALGORITHMS["hac-reg"] = train.AlgoSpec(rchac.ALGORITHM_SPECS["hac-reg"].defaults, lambda *a: None)
+    with pytest.raises(ValueError, match="unknown algorithm 'hac-rg'; allowed: .*hac-reg"):
+        train.lookup("hac-rg")
+    import pickle
 
+    from hrl_edu.curiosity import CHAC
 
-def test_importing_the_plugins_registers_nothing():
-    import subprocess
-    import sys
-
-    code = ("from hrl_edu import train; before = set(train.ALGORITHMS); "
-            "import hrl_edu.curiosity, hrl_edu.rchac, hrl_edu.hsac, hrl_edu.hac; "
-            "assert set(train.ALGORITHMS) == before, set(train.ALGORITHMS) - before; "
-            "import pickle; from hrl_edu.curiosity import CHAC; assert pickle.loads(pickle.dumps(CHAC)) is CHAC")
-    subprocess.run([sys.executable, "-c", code], check=True)
+    assert pickle.loads(pickle.dumps(CHAC)) is CHAC

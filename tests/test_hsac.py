@@ -34,7 +34,6 @@ def agent(env, seed=0, subgoals=None, **kw):
 
 
 def test_registered_as_hsac_and_hsac_dcl():
-    train._load_plugins()   # what every lookup by name does first (importing a module registers nothing)
     assert {"hsac", "hsac-dcl"} <= set(train.ALGORITHMS)
     with pytest.raises(ValueError, match="preset"):
         train.ALGORITHMS["hsac"].defaults(None, "reverse")  # hsac has no curriculum to vary

@@ -13,9 +13,8 @@ and every joint has a stiff position servo, so the arm holds any posture it is s
   pull towards the home posture in the null space. All seven joints move. This is the
   Fetch-style Cartesian control that SAC + HER learns in minutes on a CPU.
 * ``"joint"``: ``a`` in [-1, 1]^7 moves each joint target by ``0.05 a`` radians from the
-  current angle (panda-gym's joint mode). Closer to the paper's "7-DoF arm", and slower to learn:
-  flat SAC+HER (64x64) on ArmReach7DoF first reached greedy success 0.9 at 25k-40k env steps, against
-  10k-15k with ``"ee"`` (5 seeds each, ``experiments/arm_control/sweep.yaml``; data/arm_control).
+  current angle (panda-gym's joint mode). Closer to the paper's "7-DoF arm", and slower to learn
+  for flat SAC+HER (``experiments/arm_control/sweep.yaml``; the numbers are in experiments/arm_control/README.md).
 
 **Sparse reward** (the hrl-edu convention, :mod:`hrl_edu.envs.base`): 0 when every coordinate
 of the achieved goal is within the threshold of the desired goal, -1 otherwise. The paper's

@@ -53,6 +53,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from hrl_edu.fast_update import FastDDPG, fast_path
 from hrl_edu.nets import (
     Critic,
     DeterministicActor,
@@ -62,25 +63,10 @@ from hrl_edu.nets import (
     check_bounds,
     obs_goal_arrays,
     polyak_update,
+    td_target,
 )
 
-
-def td_target(reward, terminated, q_next, gamma, clip: tuple[float, float] | None = None):
-    """The one-step TD target ``r + gamma * (1 - terminated) * q_next``, optionally clipped.
-
-    Works elementwise on numpy arrays or torch tensors of equal shape (``(B,)``). ``gamma``
-    may be a scalar or a per-sample array (e.g. ``gamma**k`` for an option that lasted k
-    steps). ``clip=(low, high)`` clamps the result, e.g. ``(-H, 0)`` for HAC.
-
-    >>> td_target(np.array([-1.0, 0.0]), np.array([0.0, 1.0]), np.array([-2.0, -5.0]), 0.5)
-    array([-2.,  0.])
-    """
-    # (1 - terminated): no bootstrapping past a true end. A truncation has terminated = 0.
-    target = reward + gamma * (1.0 - terminated) * q_next
-    if clip is not None:
-        low, high = clip
-        target = target.clamp(low, high) if isinstance(target, torch.Tensor) else np.clip(target, low, high)
-    return target
+__all__ = ["DDPG", "DDPGConfig", "td_target"]  # td_target lives in hrl_edu.nets, shared with SAC
 
 
 @dataclass
@@ -227,11 +213,10 @@ class DDPG:
         action = np.clip(action, self.low, self.high).astype(np.float32)
         return action[0] if single else action
 
+    @fast_path(FastDDPG)  # with config.fast_update, the same steps with less overhead (tested equal to this code)
     def update(self, batch) -> dict[str, float]:
         """One gradient step of the critic, then one of the actor, then the Polyak step."""
         cfg = self.config
-        if cfg.fast_update:  # the same steps with less overhead (hrl_edu.fast_update; tested equal to this code)
-            return self._fast_path().update(self._batch(batch))
         b = batch_tensors(
             batch,
             {
@@ -288,15 +273,6 @@ class DDPG:
         shapes = {"obs": (self.obs_dim,), "goal": (self.goal_dim,), "action": (self.act_dim,), "reward": (),
                   "next_obs": (self.obs_dim,), "terminated": ()}
         return batch_tensors(batch, shapes, self.device)
-
-    def _fast_path(self):
-        """The cached :class:`~hrl_edu.fast_update.FastDDPG`, rebuilt if a network or optimiser was replaced."""
-        from hrl_edu.fast_update import FastDDPG
-
-        fast = self.__dict__.get("_fast")
-        if fast is None or not fast.current():
-            fast = self._fast = FastDDPG(self)
-        return fast
 
     def state_dict(self) -> dict:
         """A snapshot (deep copy) of nets, optimisers and the exploration generator.

@@ -24,7 +24,9 @@ bit for bit (``tests/test_fast_update.py`` checks it, at float tolerance, for ev
 learner's checkpoint is the same either way: the fast path owns no state, it reads the learner's
 modules and optimisers at every step (so ``load_state_dict`` and a changed learning rate apply).
 
-Every learner config has ``fast_update: bool = True``; ``False`` runs the readable update. The fast
+Every learner config has ``fast_update: bool = True``; ``False`` runs the readable update. The learners attach
+the fast path from outside their readable ``update`` with the decorator :func:`fast_path`, so the readable code
+reads straight through (and ``inspect.getsource`` shows it). The fast
 path refuses (``ValueError``) a network that is not the learner's own ``Linear``/``ReLU`` mlp, and an
 optimiser that is not single-group fused Adam (another device, one a user replaced) is stepped
 through its own ``step()``. A replaced network or optimiser is picked up at the next update.
@@ -40,6 +42,7 @@ Pseudocode of :meth:`FastDDPG.update` (the readable one's steps 1-4, the same eq
 
 from __future__ import annotations
 
+import functools
 import math
 import operator
 
@@ -48,7 +51,32 @@ from torch import nn
 from torch.nn import functional as F
 from torch.optim import optimizer as _optim
 
-from hrl_edu.ddpg import td_target
+from hrl_edu.nets import td_target
+
+# -------------------------------------------------------------------------------------------------
+# Attaching a fast learner to a readable update
+# -------------------------------------------------------------------------------------------------
+
+
+def fast_path(fast_cls):
+    """Decorate a learner's readable ``update(self, batch)``: with ``self.config.fast_update`` the call runs
+    ``fast_cls`` on the same batch instead (built once per learner, rebuilt when a network or optimiser was
+    replaced); otherwise the readable code. The readable function stays the decorated one's ``__wrapped__``."""
+
+    def attach(readable):
+        @functools.wraps(readable)
+        def update(self, batch):
+            if not self.config.fast_update:
+                return readable(self, batch)
+            fast = self.__dict__.get("_fast")
+            if fast is None or not fast.current():
+                fast = self._fast = fast_cls(self)
+            return fast(batch)
+
+        return update
+
+    return attach
+
 
 # -------------------------------------------------------------------------------------------------
 # Pieces shared by the fast learners
@@ -206,6 +234,10 @@ class _Fast:
 
     def current(self) -> bool:
         return all(a is b for a, b in zip(self._get(self.l), self._refs, strict=True))
+
+    def __call__(self, batch) -> dict[str, float]:
+        """One update on a raw batch: the learner's own checks and tensors (``_batch``), then :meth:`update`."""
+        return self.update(self.l._batch(batch))
 
 
 # -------------------------------------------------------------------------------------------------
@@ -400,6 +432,9 @@ class FastDiscreteSAC(_Fast):
         self.critic_step = FusedAdamStep(learner.critic_opt)
         self.policy_step, self.alpha_step = FusedAdamStep(learner.policy_opt), FusedAdamStep(learner.alpha_opt)
         self.polyak = Polyak(learner.critics_target, learner.critics)
+
+    def __call__(self, batch) -> dict[str, float]:
+        return self.update(*self.l._batch(batch))
 
     def update(self, b: dict[str, torch.Tensor], action: torch.Tensor, discount) -> dict[str, float]:
         lrn, cfg = self.l, self.l.config

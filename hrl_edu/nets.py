@@ -409,8 +409,26 @@ def batch_tensors(
 
 
 def adam(params, lr: float, device: torch.device) -> torch.optim.Adam:
-    """Adam; the fused kernel (one call for all parameters) where available, about 10% faster here."""
+    """Adam; the fused kernel (one call for all parameters) where available: less per-step overhead."""
     return torch.optim.Adam(params, lr=lr, fused=device.type in ("cpu", "cuda"))
+
+
+def td_target(reward, terminated, q_next, gamma, clip: tuple[float, float] | None = None):
+    """The one-step TD target ``r + gamma * (1 - terminated) * q_next``, optionally clipped.
+
+    Works elementwise on numpy arrays or torch tensors of equal shape (``(B,)``). ``gamma``
+    may be a scalar or a per-sample array (e.g. ``gamma**k`` for an option that lasted k
+    steps). ``clip=(low, high)`` clamps the result, e.g. ``(-H, 0)`` for HAC.
+
+    >>> td_target(np.array([-1.0, 0.0]), np.array([0.0, 1.0]), np.array([-2.0, -5.0]), 0.5)
+    array([-2.,  0.])
+    """
+    # (1 - terminated): no bootstrapping past a true end. A truncation has terminated = 0.
+    target = reward + gamma * (1.0 - terminated) * q_next
+    if clip is not None:
+        low, high = clip
+        target = target.clamp(low, high) if isinstance(target, torch.Tensor) else np.clip(target, low, high)
+    return target
 
 
 @torch.no_grad()

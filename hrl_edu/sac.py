@@ -62,7 +62,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from hrl_edu.ddpg import td_target
+from hrl_edu.fast_update import FastDiscreteSAC, FastSAC, fast_path
 from hrl_edu.nets import (
     FINAL_INIT,
     Critic,
@@ -76,6 +76,7 @@ from hrl_edu.nets import (
     obs_goal_arrays,
     polyak_update,
     reinit_last,
+    td_target,
 )
 
 
@@ -85,8 +86,8 @@ class SACConfig:
 
     hidden: tuple[int, ...] = (256, 256, 256)
     """Hidden layer widths of the actor and of each critic. The field's default is Scilab-RL's; flat ``sac-her`` /
-    ``sac`` and HSAC's sub-controllers use 64,64 (:data:`hrl_edu.train.FLAT_SAC`, whose comment gives the A/B on
-    PointReach-v0 and FetchReach-v4: 4-5x the env steps/s, less wall time to success)."""
+    ``sac`` and HSAC's sub-controllers use 64,64 (:data:`hrl_edu.flat.FLAT_SAC`: faster in wall time; the A/B is in
+    benchmarks/README.md)."""
     lr: float = 1e-3
     """Adam learning rate of the actor, the critics and log_alpha."""
     gamma: float = 0.95
@@ -121,8 +122,7 @@ class SACConfig:
     """Last layers of the actor and critics start at U(-final_init, final_init); ``None`` keeps PyTorch's
     default for a Linear layer, U(+-1/sqrt(fan_in)) (SB3's init). The field's default is the DDPG paper's small
     init, which the bounded critics of HAC's levels start from; flat ``sac-her`` / ``sac`` and HSAC's
-    sub-controllers use ``None`` (:data:`hrl_edu.train.FLAT_SAC`, whose comment gives the A/B: on FetchReach-v4
-    it ends far higher, on PointReach-v0 the same)."""
+    sub-controllers use ``None`` (:data:`hrl_edu.flat.FLAT_SAC`; the A/B is in benchmarks/README.md)."""
     fast_update: bool = True
     """Run :class:`hrl_edu.fast_update.FastSAC`: the readable :meth:`SAC.update`'s operations, in its order,
     without the per-operation overhead around them (module calls, ``requires_grad_`` toggles, the optimiser's
@@ -211,11 +211,10 @@ class SAC:
         action = np.clip(action.cpu().numpy(), self.low, self.high)
         return action[0] if single else action
 
+    @fast_path(FastSAC)  # with config.fast_update, the same steps with less overhead (tested equal to this code)
     def update(self, batch) -> dict[str, float]:
         """One step each on the critics, the actor and alpha, then the Polyak step."""
         cfg = self.config
-        if cfg.fast_update:  # the same steps with less overhead (hrl_edu.fast_update; tested equal to this code)
-            return self._fast_path().update(self._batch(batch))
         b = batch_tensors(
             batch,
             {
@@ -285,15 +284,6 @@ class SAC:
         shapes = {"obs": (self.obs_dim,), "goal": (self.goal_dim,), "action": (self.act_dim,), "reward": (),
                   "next_obs": (self.obs_dim,), "terminated": ()}
         return batch_tensors(batch, shapes, self.device)
-
-    def _fast_path(self):
-        """The cached :class:`~hrl_edu.fast_update.FastSAC`, rebuilt if a network or optimiser was replaced."""
-        from hrl_edu.fast_update import FastSAC
-
-        fast = self.__dict__.get("_fast")
-        if fast is None or not fast.current():
-            fast = self._fast = FastSAC(self)
-        return fast
 
     def state_dict(self) -> dict:
         """A snapshot (deep copy) of nets, log_alpha, optimisers and the random generator."""
@@ -417,9 +407,8 @@ class DiscreteSAC:
         action = action.cpu().numpy()
         return int(action[0]) if single else action
 
-    def update(self, batch) -> dict[str, float]:
-        """One step each on the critics, the policy and alpha, then the Polyak step."""
-        cfg = self.config
+    def _batch(self, batch) -> tuple[dict[str, torch.Tensor], torch.Tensor, torch.Tensor | float]:
+        """The batch as checked float32 tensors, the options as int64 and the discount (what :meth:`update` reads)."""
         spec = {
             "obs": (self.obs_dim,),
             "action": (),
@@ -430,15 +419,20 @@ class DiscreteSAC:
         if "discount" in batch:
             spec["discount"] = ()
         b = batch_tensors(batch, spec, self.device)
-        obs = b["obs"]
         action = b["action"].long()
         if action.min() < 0 or action.max() >= self.n_actions:
             raise ValueError(
                 f"batch['action'] must hold ints in [0, {self.n_actions}); got {action.min().item()}..{action.max().item()}"
             )
-        discount = b.get("discount", cfg.gamma)  # gamma^k for an option of k steps
-        if cfg.fast_update:  # the same steps with less overhead (hrl_edu.fast_update; tested equal to this code)
-            return self._fast_path().update(b, action, discount)
+        discount = b.get("discount", self.config.gamma)  # gamma^k for an option of k steps
+        return b, action, discount
+
+    @fast_path(FastDiscreteSAC)  # with config.fast_update, the same steps with less overhead (tested equal to this code)
+    def update(self, batch) -> dict[str, float]:
+        """One step each on the critics, the policy and alpha, then the Polyak step."""
+        cfg = self.config
+        b, action, discount = self._batch(batch)
+        obs = b["obs"]
         alpha = self.log_alpha.exp().detach()
 
         # 1. Soft value of s' as an exact expectation over the N actions.
@@ -485,15 +479,6 @@ class DiscreteSAC:
             "entropy": entropy.mean().item(),
             "q_mean": q1.mean().item(),
         }
-
-    def _fast_path(self):
-        """The cached :class:`~hrl_edu.fast_update.FastDiscreteSAC`, rebuilt if a network or optimiser was replaced."""
-        from hrl_edu.fast_update import FastDiscreteSAC
-
-        fast = self.__dict__.get("_fast")
-        if fast is None or not fast.current():
-            fast = self._fast = FastDiscreteSAC(self)
-        return fast
 
     def state_dict(self) -> dict:
         """A snapshot (deep copy) of nets, log_alpha, optimisers and the random generator."""

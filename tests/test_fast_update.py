@@ -135,7 +135,16 @@ def test_the_readable_update_stays_the_one_tutorials_show():
     for step in ("critic_loss = ((q1 - y) ** 2).mean() + ((q2 - y) ** 2).mean()", "self.critics.requires_grad_(False)",
                  "alpha_loss = -(self.log_alpha", "polyak_update(self.critics_target, self.critics, cfg.tau)"):
         assert step in src
-    assert "fast_update" in inspect.getsource(DDPG.update) and fast_update.FastDDPG.__doc__
+    assert fast_update.FastDDPG.__doc__
+
+
+@pytest.mark.parametrize("cls, fast", [(DDPG, "FastDDPG"), (SAC, "FastSAC"), (DiscreteSAC, "FastDiscreteSAC")])
+def test_the_fast_path_is_attached_outside_the_readable_update(cls, fast):
+    """The decorator line names the fast learner; the readable body has no branch into it."""
+    head, body = inspect.getsource(cls.update).split("def update", 1)
+    assert f"@fast_path({fast})" in head
+    assert "fast" not in body.replace("fast_update", ""), "the readable update must read straight through"
+    assert "fast" not in inspect.getsource(cls.update.__wrapped__).split("def update", 1)[1].replace("fast_update", "")
 
 
 def test_optimiser_step_hooks_still_run():

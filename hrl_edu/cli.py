@@ -3,6 +3,8 @@
     hrl-edu doctor                      check rendering, ffmpeg and versions
     hrl-edu envs                        list the environments
     hrl-edu train ALGO ENV --steps N --seed S --out DIR [--set key=value ...] [--resume]
+    hrl-edu train --recipe NAME --seed S --out DIR [--steps N] [--set key=value ...]
+    hrl-edu recipes                     the set-ups that learn, with their measured sustained success
     hrl-edu eval DIR --episodes N [--video FILE]
     hrl-edu sweep SPEC --out DIR [--backend local|ray] [--workers N] [--address ADDR]
     hrl-edu report DIR [--out DIR] [--metric M ...] [--threshold 0.9]
@@ -127,9 +129,12 @@ def main(argv: list[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command", required=True)
     sub.add_parser("doctor", help="check rendering, ffmpeg, versions")
     sub.add_parser("envs", help="list the environments")
+    sub.add_parser("recipes", help="the set-ups that learn, their budget and measured sustained success")
     tr = sub.add_parser("train", help="train an agent into a run directory")
-    tr.add_argument("algo")
-    tr.add_argument("env")
+    tr.add_argument("algo", nargs="?", help="an algorithm (hrl_edu.algorithms); not with --recipe")
+    tr.add_argument("env", nargs="?", help="an env id; not with --recipe")
+    tr.add_argument("--recipe", default=None, help="a set-up by name (`hrl-edu recipes`): algo, env, env "
+                    "arguments, preset, settings and budget; --steps, --set and --env-kwarg go on top")
     tr.add_argument("--steps", type=int, default=None, help="env steps (default: the algorithm's)")
     tr.add_argument("--seed", type=int, default=0)
     tr.add_argument("--out", required=True, help="run directory")
@@ -182,22 +187,29 @@ def main(argv: list[str] | None = None) -> int:
     from hrl_edu import train
 
     try:
+        if args.command == "recipes":
+            from hrl_edu import recipes
+
+            print(recipes.table())
+            return 0
         if args.command == "train":
             overrides = _parse_sets(args.set)
             if args.levels is not None:
                 overrides["levels"] = str(args.levels)
-            train.train(
-                args.algo,
-                args.env,
-                steps=args.steps,
-                seed=args.seed,
-                out=args.out,
-                overrides=overrides,
-                preset=args.preset,
-                resume=args.resume,
-                progress=not args.quiet,
-                env_kwargs=_parse_env_kwargs(args.env_kwarg),
-            )
+            kwargs = {"steps": args.steps, "overrides": overrides, "preset": args.preset,
+                      "env_kwargs": _parse_env_kwargs(args.env_kwarg)}
+            if args.recipe is not None:
+                from hrl_edu import recipes
+
+                if args.algo is not None or args.env is not None:
+                    raise ValueError(f"--recipe {args.recipe} names the algorithm and the env; got also "
+                                     f"{' '.join(a for a in (args.algo, args.env) if a)}")
+                kwargs = recipes.train_kwargs(args.recipe, **kwargs)
+            elif args.algo is None or args.env is None:
+                raise ValueError("train needs ALGO and ENV, or --recipe NAME (`hrl-edu recipes` lists them)")
+            else:
+                kwargs.update(algo=args.algo, env_id=args.env)
+            train.train(seed=args.seed, out=args.out, resume=args.resume, progress=not args.quiet, **kwargs)
             return 0
         if args.command == "eval":
             result = train.evaluate_run(args.run_dir, episodes=args.episodes, seed=args.seed, video=args.video)

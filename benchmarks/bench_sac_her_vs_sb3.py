@@ -192,7 +192,7 @@ def run_hrl_edu(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch
 
     torch.set_num_threads(TORCH_THREADS)
     clock = {"first": None, "eval": 0.0, "io": 0.0, "rows": []}
-    orig_eval, orig_save, orig_write = train.evaluate, train._atomic_torch_save, train._write_metrics
+    orig_eval, orig_save, orig_write = train.evaluate, train.runs.atomic_torch_save, train.runs.write_metrics
     orig_run = train.FlatAgent.run_episode
 
     def run_episode(self, env, train, seed=None, on_step=None):  # noqa: A002 - the library's argument name
@@ -220,8 +220,8 @@ def run_hrl_edu(env_id: str, seed: int, steps: int, eval_every: int, fetch_patch
 
     train.FlatAgent.run_episode = run_episode
     train.evaluate = evaluate
-    train._atomic_torch_save = timed_io(orig_save)
-    train._write_metrics = timed_io(orig_write)
+    train.runs.atomic_torch_save = timed_io(orig_save)  # the run-directory writes train() makes
+    train.runs.write_metrics = timed_io(orig_write)
 
     overrides = {} if MATCHED["defaults"] == "own" else {k: _fmt(MATCHED[k]) for k in HRL_EDU_FIELDS}
     overrides.update(extra or {})

@@ -17,7 +17,6 @@ LEARN = [e for e in MANIFEST if e["name"].startswith("learn_") and "superseded" 
 
 
 def _spec():
-    train_mod._load_plugins()
     return train_mod.ALGORITHMS["hac"]
 
 

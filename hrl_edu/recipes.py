@@ -96,16 +96,18 @@ def train_kwargs(name: str, steps: int | None = None, overrides: dict[str, str] 
 
 
 # -------------------------------------------------------------------------------------------------
-# The measured result (pure functions of metrics rows)
+# The measured result (pure functions of metrics rows; the score itself is hrl_edu.experiments')
 # -------------------------------------------------------------------------------------------------
 
 
 def sustained_score(rows: list[dict], metric: str = "eval_success_rate", last: int = LAST) -> float:
-    """Mean of ``metric`` over a run's last ``last`` evaluations (all of them when it has fewer)."""
+    """Mean of ``metric`` over a run's last ``last`` evaluations: :func:`hrl_edu.experiments.sustained`, the
+    protocol's one definition, on metrics rows."""
+    from hrl_edu.experiments import sustained
+
     if not rows:
         raise ValueError("a run with no evaluation has no sustained score")
-    tail = rows[-last:]
-    return sum(float(r[metric]) for r in tail) / len(tail)
+    return sustained([float(r[metric]) for r in rows], last)
 
 
 def summarise_runs(runs: dict[str, list[dict]], budget: int, metric: str = "eval_success_rate",

@@ -20,7 +20,7 @@ def _rows(*success, step=1000):
 
 
 def test_the_sustained_score_is_the_mean_of_the_last_three_evaluations():
-    assert recipes.sustained_score(_rows(0.0, 1.0, 0.2, 0.4, 0.6)) == pytest.approx(0.4)
+    assert recipes.sustained_score(_rows(0.0, 0.0, 1.0, 0.4, 0.6, 0.8)) == pytest.approx(0.6)
     assert recipes.sustained_score(_rows(0.5, 1.0)) == pytest.approx(0.75)  # fewer than three: all of them
     with pytest.raises(ValueError, match="no evaluation"):
         recipes.sustained_score([])

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from hrl_edu import runs
 from hrl_edu import train as train_mod
 
 DATA = Path(__file__).resolve().parent.parent / "data"
@@ -52,7 +53,7 @@ def test_shipped_runs_used_the_tuned_preset(entry):
         assert data["preset"] == "tuned" and "--preset tuned" in command
         env = train_mod.make_env(data["train"]["env_id"])
         tuned = spec.defaults(env, "tuned")
-        want = json.loads(json.dumps(train_mod._sections_to_json(tuned)))  # tuples -> lists
+        want = json.loads(json.dumps(runs.sections_to_json(tuned)))  # tuples -> lists
         env.close()
         for section, fields in want.items():
             got = data["sections"][section]

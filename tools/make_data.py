@@ -53,6 +53,9 @@ ENTRIES = {
     "learn_ur5": ("hac", "UR5Reacher-v0", 100_000, (0, 1), LEARN),
     "learn_causal": ("hac", "CausalDependency-v0", 100_000, (0,), LEARN),
     "learn_ant": ("hac", "AntReacher-v0", 180_000, (0,), LEARN),
+    # tutorial 10's trained hierarchy on a gymnasium-robotics maze (through the adapter), played on video there
+    "maze_hac2": ("hac", "PointMaze_UMaze-v3", 60_000, (0,), {"levels": "2", "eval_every": "5000",
+                                                             "eval_episodes": "20"}),
 }
 
 #: entries trained with a named preset (`hrl-edu train ... --preset NAME`); the others use none

@@ -16,12 +16,20 @@ instrument             definition (batch of B rows)                 what a bad v
                        kind (ha hindsight action, hg hindsight      trivial (already reached), they
                        goal, test subgoal test)                     teach nothing about moving
 ``r0pos_<kind>``       the same on the subgoal's position dims      as above, for where the body is
+``in_big``             share of the network's inputs (state and     > 0: some inputs lie far outside the
+                       goal, as the first layer sees them) whose    unit range the first layer's
+                       RMS over the batch exceeds 3                 initialisation expects
+``in_big_energy``      share of sum_k RMS_k^2 those inputs carry    ~ 1: they drown every other input
+                                                                    (raw positions beside joint angles)
+``in_const``           share of inputs constant over the batch      inputs that carry no information
 =====================  ===========================================  =====================================
 
 :func:`level_instruments` computes them for one learner (DDPG or SAC); :meth:`hrl_edu.hac.HAC.diagnostics`
 for every level of a hierarchy, and :func:`hrl_edu.train.train` writes them into ``metrics.csv`` at
 every evaluation. :func:`readings` turns one row into one line per level; ``hrl-edu diagnose RUN_DIR``
-prints them; :func:`plot_instruments` draws runs side by side.
+prints them; :func:`plot_instruments` draws runs side by side. A run made before the input-scale
+instruments were recorded gets them from :func:`probe_inputs` (random-action episodes of the run's own env, fed
+as its config says the networks were fed).
 
 Everything here is pure: a batch in, numbers out; the generator is the caller's.
 """
@@ -37,6 +45,9 @@ import torch
 SAT_THRESHOLD = 3.0
 #: |logit| above this counts as a saturated sigmoid (sigmoid(6) = 0.9975)
 LOGIT_THRESHOLD = 6.0
+#: an input whose RMS over a batch is above this lies outside the unit range the first layer's initialisation
+#: (weights drawn from one range for every input) expects
+INPUT_RANGE = 3.0
 #: transition-kind codes of hrl_edu.hac (0, 1, 2) and their short names in the metrics
 KIND_NAMES = ("ha", "hg", "test")
 
@@ -45,7 +56,9 @@ __all__ = [
     "logit_summary",
     "reward_zero_share",
     "position_zero_share",
+    "input_scale",
     "level_instruments",
+    "probe_inputs",
     "readings",
     "diagnose",
     "plot_instruments",
@@ -102,6 +115,39 @@ def position_zero_share(achieved, goal, threshold, dims, kind) -> dict[str, floa
     return reward_zero_share(np.where(reached, 0.0, -1.0), kind, prefix="r0pos")
 
 
+def input_scale(x, threshold: float = INPUT_RANGE) -> dict[str, float]:
+    r"""How the network's inputs ``x`` (``(B, D)``: state and goal, as the first layer sees them) sit against its range.
+
+    With ``RMS_k = sqrt(mean_b x_{bk}^2)`` per input ``k``: ``in_big`` = share of inputs with ``RMS_k > threshold``;
+    ``in_big_energy`` = :math:`\sum_{k\ \mathrm{big}} RMS_k^2 / \sum_k RMS_k^2`, the share of the first layer's
+    input those inputs carry (at initialisation every weight has the same spread, so a unit's pre-activation variance
+    is proportional to :math:`\sum_k RMS_k^2`); ``in_rms_max`` the largest ``RMS_k``, ``in_rms_max_dim`` its index;
+    ``in_const`` = share of inputs constant over the batch.
+
+    >>> out = input_scale(np.array([[10.0, 1.0, 0.5], [-10.0, -1.0, 0.5]]))
+    >>> out["in_big"], round(out["in_big_energy"], 3), out["in_rms_max"], out["in_const"]
+    (0.3333333333333333, 0.988, 10.0, 0.3333333333333333)
+    """
+    x = np.asarray(x, dtype=np.float64)
+    if x.ndim != 2 or not x.size:
+        raise ValueError(f"input_scale needs a (batch, inputs) array with rows; got shape {x.shape}")
+    rms = np.sqrt(np.mean(x**2, axis=0))
+    big = rms > threshold
+    total = float(np.sum(rms**2))
+    return {"in_big": float(np.mean(big)), "in_big_energy": float(np.sum(rms[big] ** 2) / total) if total > 0 else 0.0,
+            "in_rms_max": float(rms.max()), "in_rms_max_dim": float(np.argmax(rms)),
+            "in_const": float(np.mean(np.ptp(x, axis=0) <= 1e-12 * (1 + np.abs(x).max(axis=0))))}
+
+
+def _network_inputs(learner, obs, goal) -> np.ndarray:
+    """``[obs, goal]`` as the learner's first layer sees them: through its input normaliser when it has one."""
+    norm = getattr(learner, "norm", None)
+    if norm is not None:
+        with torch.no_grad():
+            obs, goal = norm(obs, goal)
+    return torch.cat([obs, goal], dim=-1).numpy()
+
+
 def _actor_parts(learner, obs, goal):
     """(pre-tanh u, greedy action) of a DDPG (deterministic actor) or SAC (Gaussian mean) learner."""
     actor = learner.actor
@@ -135,6 +181,7 @@ def level_instruments(learner, batch: dict, rng: np.random.Generator, position=N
         }
         if critic.q_bound is not None:
             out.update(logit_summary(critic.logit(obs, pi, goal).numpy()))
+    out.update(input_scale(_network_inputs(learner, obs, goal)))
     if "kind" in batch:
         out.update(reward_zero_share(batch["reward"], batch["kind"]))
         if position is not None:
@@ -173,6 +220,13 @@ def readings(row: dict) -> list[str]:
             problems.append(f"its critic ignores the action (Q(pi) - Q(random) = {sens:+.3f})")
         if logits is not None and logits > 0.5:
             problems.append(f"{logits:.0%} of its critic's logits beyond +-6 (flat sigmoid, dQ/da ~ 0)")
+        big, energy = get("in_big"), get("in_big_energy")
+        if energy is not None and energy > 0.5:
+            dim = get("in_rms_max_dim")
+            problems.append(f"inputs out of scale: {big:.0%} of its inputs have RMS above {INPUT_RANGE:g} (largest "
+                            f"{get('in_rms_max'):.1f}" + (f", input {dim:.0f}" if dim is not None else "") + ") and "
+                            f"carry {energy:.0%} of what its first layer sees; normalise them "
+                            "(ddpg.normalise_inputs=true)")
         if hg is not None and hg > 0.9:
             pos = get("r0pos_hg")
             extra = f"; {pos:.0%} in position alone" if pos is not None else ""
@@ -213,7 +267,60 @@ def subgoal_alignment(agent, env, episodes: int = 4, seed: int = 10_000, dims=sl
             "subgoal_distance": float(np.mean(dist)), "success": float(np.mean(success))}
 
 
-INSTRUMENT_KEYS = ("sat", "q_sens", "q_pi", "logit_out6", "r0_ha", "r0_hg", "r0pos_hg", "r0_test")
+INSTRUMENT_KEYS = ("sat", "q_sens", "q_pi", "logit_out6", "r0_ha", "r0_hg", "r0pos_hg", "r0_test", "in_big",
+                   "in_big_energy", "in_rms_max")
+#: the input-scale instruments (what :func:`probe_inputs` adds to a run recorded without them)
+INPUT_KEYS = ("in_big", "in_big_energy", "in_rms_max", "in_rms_max_dim", "in_const")
+
+
+def probe_inputs(run_dir: str | Path, episodes: int = 5, max_steps: int = 200, seed: int = 0) -> dict[str, float]:
+    """The input-scale instruments of every level of a run, measured without its checkpoint or replay buffer.
+
+    Plays ``episodes`` random-action episodes (at most ``max_steps`` steps each) of the run's env (``config.json``:
+    env id and arguments) and feeds each level the inputs it gets: the state with the task goal (top level) or
+    with subgoals, states reached later in the episode (the levels below). With ``normalise_inputs`` in the
+    learner's config, the inputs are normalised as :class:`hrl_edu.nets.InputNorm` does, with the probe's own
+    mean and variance. Returns ``{"l{i}_in_big": ..., ...}``.
+    """
+    import json
+
+    from hrl_edu.envs import contract
+    from hrl_edu.train import make_env
+
+    data = json.loads((Path(run_dir) / "config.json").read_text())
+    sections = data.get("sections", {})
+    hac_cfg = sections.get("hac", {})
+    levels = int(hac_cfg.get("levels", 1))
+    learner_cfg = sections.get(hac_cfg.get("learner", "ddpg"), {})
+    env = make_env(data["train"]["env_id"], **data.get("env_kwargs", {}))
+    c = contract(env)
+    rng = np.random.default_rng(seed)
+    states, goals, later = [], [], []
+    for ep in range(episodes):
+        obs, _ = env.reset(seed=seed + ep)
+        ep_states = [obs["observation"]]
+        for _ in range(max_steps):
+            obs, _, terminated, truncated, _ = env.step(rng.uniform(env.action_space.low, env.action_space.high)
+                                                        .astype(env.action_space.dtype))
+            ep_states.append(obs["observation"])
+            goals.append(obs["desired_goal"])
+            if terminated or truncated:
+                break
+        ep_states = np.asarray(ep_states)
+        t = np.arange(1, len(ep_states))
+        states.append(ep_states[t - 1])
+        later.append(ep_states[np.minimum(t + rng.integers(0, 20, t.size), len(ep_states) - 1)])
+    env.close()
+    states, goals, later = np.concatenate(states), np.asarray(goals), np.concatenate(later)
+    out = {}
+    for i in range(levels):
+        goal = goals if i == levels - 1 else np.asarray(c.project_to_subgoal(later))
+        x = np.hstack([states, goal])
+        if learner_cfg.get("normalise_inputs"):
+            clip = float(learner_cfg.get("norm_clip", 5.0))
+            x = np.clip((x - x.mean(0)) / np.sqrt(x.var(0) + 1e-2), -clip, clip)
+        out.update({f"l{i}_{k}": v for k, v in input_scale(x).items()})
+    return out
 
 
 def diagnose(run_dir: str | Path) -> str:
@@ -239,6 +346,15 @@ def diagnose(run_dir: str | Path) -> str:
     picks = sorted({0, len(rows) // 2, len(rows) - 1})
     lines = [f"run {run_dir}: {len(rows)} evaluations, last at {int(rows[-1]['env_steps'])} env steps, "
              f"greedy success {rows[-1].get('eval_success_rate', float('nan')):.2f}"]
+    last = dict(rows[-1])
+    if not any(f"l{i}_in_big" in last for i in levels) and (run_dir / "config.json").exists():
+        probed = probe_inputs(run_dir)
+        last.update(probed)
+        lines.append("input scale (not recorded by this run; probed on random-action episodes of its env, fed as "
+                     "its config feeds the networks):")
+        for i in levels:
+            lines.append(f"  level {i}: " + ", ".join(f"{k} {probed[f'l{i}_{k}']:.2f}" for k in INPUT_KEYS
+                                                       if f"l{i}_{k}" in probed))
     header = f"{'env steps':>10} {'level':>5} " + " ".join(f"{k:>10}" for k in have + ["subgoal_hit"])
     lines.append(header)
     for r in (rows[p] for p in picks):
@@ -246,7 +362,7 @@ def diagnose(run_dir: str | Path) -> str:
             vals = [r.get(f"l{i}_{k}", float("nan")) for k in have] + [r.get(f"l{i + 1}_subgoal_success", float("nan"))]
             lines.append(f"{int(r['env_steps']):>10} {i:>5} " + " ".join(f"{float(v):>10.3f}" for v in vals))
     lines.append("reading (last evaluation):")
-    lines += ["  " + line for line in readings(rows[-1])]
+    lines += ["  " + line for line in readings(last)]
     return "\n".join(lines)
 
 

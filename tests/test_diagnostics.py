@@ -1,6 +1,7 @@
 """The run instruments (hrl_edu.diagnostics) and the fixes they motivated, on tiny deterministic inputs."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -320,3 +321,48 @@ def test_readings_say_a_level_works_when_it_does_its_job():
     row = {"l0_sat": 0.9, "l0_q_sens": 0.5, "l1_subgoal_success": 0.97, "l1_sat": 0.1, "eval_success_rate": 0.9}
     lines = diag.readings(row)
     assert lines[0].startswith("level 0: works (97% of level 1's subgoals") and lines[1].startswith("level 1: works (90% greedy")
+
+
+# ---------------------------------------------------------------------------------- input scale
+def test_input_scale_finds_the_inputs_that_drown_the_others():
+    rng = np.random.default_rng(0)
+    x = rng.normal(size=(500, 10))
+    x[:, 3] = 8.0 + rng.normal(size=500)        # an absolute position far from 0
+    x[:, 7] = 0.25                               # a constant input
+    out = diag.input_scale(x)
+    assert out["in_big"] == pytest.approx(0.1) and out["in_rms_max_dim"] == 3 and out["in_const"] == pytest.approx(0.1)
+    assert out["in_big_energy"] == pytest.approx(65 / (65 + 8 + 0.0625), rel=0.05)
+    assert diag.input_scale(rng.normal(size=(500, 10)))["in_big"] == 0.0
+    with pytest.raises(ValueError, match=r"\(batch, inputs\) array"):
+        diag.input_scale(np.zeros(5))
+
+
+def test_level_instruments_read_the_inputs_through_the_normaliser():
+    rng = np.random.default_rng(0)
+    obs = np.hstack([rng.normal(size=(256, 2)) * 6 + 5, rng.normal(size=(256, 4))])
+    batch = {"obs": obs, "goal": rng.normal(size=(256, 2)) * 6}
+    raw = DDPG(6, 2, -np.ones(2), np.ones(2), DDPGConfig(), seed=0)
+    normed = DDPG(6, 2, -np.ones(2), np.ones(2), DDPGConfig(normalise_inputs=True), seed=0)
+    normed.norm.update(torch.as_tensor(obs), torch.as_tensor(batch["goal"]))
+    a = diag.level_instruments(raw, batch, np.random.default_rng(1))
+    b = diag.level_instruments(normed, batch, np.random.default_rng(1))
+    assert a["in_big"] == pytest.approx(0.5) and a["in_big_energy"] > 0.9
+    assert b["in_big"] == 0.0 and b["in_rms_max"] < 1.1
+
+
+def test_readings_name_out_of_scale_inputs():
+    row = {"l0_sat": 0.55, "l0_q_sens": 0.15, "l0_in_big": 0.12, "l0_in_big_energy": 0.86, "l0_in_rms_max": 7.3,
+           "l0_in_rms_max_dim": 0, "eval_success_rate": 0.0}
+    assert "inputs out of scale: 12% of its inputs" in diag.readings(row)[0]
+    assert "no symptom" in diag.readings(row | {"l0_in_big_energy": 0.2})[0]
+
+
+def test_diagnose_names_the_cause_of_the_shipped_raw_input_run():
+    """Tutorial 09's failing run (ant level 0, raw inputs) was recorded without the input-scale instruments:
+    diagnose probes its env and names the input scale; the same run with normalised inputs shows no such symptom."""
+    root = Path(__file__).resolve().parent.parent / "data" / "seed_tasks" / "ant_level0"
+    raw = diag.diagnose(root / "ddpg.normalise_inputs=false_s0")
+    normed = diag.diagnose(root / "ddpg.normalise_inputs=true_s0")
+    reading = raw.split("reading (last evaluation):")[1]
+    assert "inputs out of scale" in reading and "normalise them" in reading, raw
+    assert "inputs out of scale" not in normed.split("reading (last evaluation):")[1], normed

@@ -7,12 +7,14 @@ PORT   ?= 8888
 # test suite adds pytest & co and Ray (the sweep's Ray backend). `make test` installs what `make lab` needs.
 LAB_STAMP   := $(VENV)/.hrl-edu-lab
 STAMP       := $(VENV)/.hrl-edu-installed
-LAB_EXTRAS  ?= robotics
+LAB_EXTRAS  ?= robotics,course
 TEST_EXTRAS ?= dev,robotics,ray
+# where `make lab` puts the student notebooks (a student's work there is kept across `make lab`s)
+COURSEWORK  ?= coursework
 # pytest-xdist workers for `make test` (tests/conftest.py keeps tests that share a fixture on one worker)
 TEST_WORKERS ?= 2
 
-.PHONY: lab test test-fast demo bench strip lint doctor clean assignments grade docs test-browser
+.PHONY: lab lab-instructor test test-fast demo bench strip lint doctor clean assignments grade docs test-browser
 
 $(VENV)/bin/python:
 	$(PYTHON) -m venv $(VENV)
@@ -26,8 +28,14 @@ $(STAMP): pyproject.toml constraints.txt | $(VENV)/bin/python
 	$(BIN)/python -m pip install --quiet -c constraints.txt -e ".[$(TEST_EXTRAS)]"
 	@touch $(STAMP) $(LAB_STAMP)
 
-## lab: open the tutorials in JupyterLab (the main job)
+## lab: the student notebooks in JupyterLab (the main job): built as `make assignments` builds them (answers and
+## hidden tests removed) and copied to $(COURSEWORK)/ once; a notebook already there is never overwritten
 lab: $(LAB_STAMP)
+	$(BIN)/python tools/assignments.py --out build/assignments --work $(COURSEWORK)
+	$(BIN)/jupyter lab --notebook-dir=$(COURSEWORK) --port=$(PORT) $(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS)
+
+## lab-instructor: the source tutorials (with every answer and hidden test) in JupyterLab
+lab-instructor: $(LAB_STAMP)
 	$(BIN)/jupyter lab --notebook-dir=tutorials --port=$(PORT) $(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS)
 
 ## test: the whole suite, notebooks and slow learning checks included, at the smoke budget, on TEST_WORKERS processes

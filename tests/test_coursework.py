@@ -41,6 +41,24 @@ GIVEAWAYS = {
 }
 
 
+@pytest.mark.parametrize("path", [p for p in TUTORIALS if p.stem[:2] in GIVEAWAYS], ids=lambda p: p.stem)
+def test_library_answers_print_only_after_the_students_pass(path):
+    """Wherever a student notebook prints the library's answer to an exercise, the print sits under an
+    ``if exercises.check_...(...):`` of that notebook: a student sees the answer only once theirs passes."""
+    gated = 0
+    for i, c in enumerate(_cells(path)):
+        lines = _src(c).splitlines()
+        for j, line in enumerate(lines):
+            if not any(call in line for call in GIVEAWAYS[path.stem[:2]]):
+                continue
+            indent = len(line) - len(line.lstrip())
+            guard = next((g for g in reversed(lines[:j]) if g.strip() and len(g) - len(g.lstrip()) < indent), "")
+            assert re.match(r"\s*if exercises\.check_\w+\(", guard), (
+                f"{path.name} cell {i}: {line.strip()!r} prints an answer without a pass gate (under {guard.strip()!r})")
+            gated += 1
+    assert gated, f"{path.name}: none of {GIVEAWAYS[path.stem[:2]]} is printed; update GIVEAWAYS"
+
+
 def _cells(path):
     return json.loads(Path(path).read_text())["cells"]
 

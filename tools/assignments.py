@@ -11,7 +11,10 @@ visible check plus the graded ``assert`` between ``### BEGIN HIDDEN TESTS`` / ``
     OUT/course/                     the nbgrader course directory (source, release, gradebook.db) that
                                     tools/grade.py grades against
 
-Only notebooks with at least one exercise are built (all nine tutorials have some).
+Only notebooks with at least one exercise are built (all eleven tutorials have some).
+
+``--work DIR`` (what ``make lab`` uses) also copies each student notebook to DIR unless DIR already has it, so a
+student's own work there is never overwritten (delete a notebook to get a fresh copy).
 """
 
 from __future__ import annotations
@@ -112,15 +115,32 @@ def build(out: Path, cell_timeout: int = 300, quiet: bool = True) -> dict[str, P
     return built
 
 
+def copy_new(built: dict[str, Path], work: Path) -> list[Path]:
+    """Copy the student notebooks in ``built`` to ``work``, skipping any that is already there; returns the copied."""
+    work.mkdir(parents=True, exist_ok=True)
+    copied = []
+    for student in built.values():
+        target = work / student.name
+        if not target.exists():
+            shutil.copy(student, target)
+            copied.append(target)
+    return copied
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", type=Path, default=ROOT / "build" / "assignments", help="build folder (default build/assignments)")
     ap.add_argument("--cell-timeout", type=int, default=int(os.environ.get("HRL_EDU_CELL_TIMEOUT", 300)),
                     help="seconds a cell may run when grading (default 300)")
+    ap.add_argument("--work", type=Path, default=None,
+                    help="also copy the student notebooks to this folder, keeping any already there (make lab)")
     args = ap.parse_args(argv)
     built = build(args.out, args.cell_timeout, quiet=False)
     print(f"{len(built)} assignments: students' notebooks in {args.out / 'student'}, instructor's in "
           f"{args.out / 'instructor'}, nbgrader course in {args.out / 'course'}")
+    if args.work is not None:
+        copied = copy_new(built, args.work)
+        print(f"{args.work}: {len(copied)} new student notebooks, {len(built) - len(copied)} kept as they were")
     return 0
 
 

@@ -366,37 +366,57 @@ def diagnose(run_dir: str | Path) -> str:
     return "\n".join(lines)
 
 
-def plot_instruments(runs: dict[str, str | Path], level: int = 0, keys=("eval_success_rate", "sat", "q_sens",
-                     "logit_out6", "r0_hg", "subgoal_hit"), axes=None):
-    """Curves of the instruments of several runs side by side: ``runs`` = {label: run_dir}. Returns the figure.
+def plot_instruments(runs: dict, level: int = 0, keys=("eval_success_rate", "sat", "q_sens", "logit_out6", "r0_hg",
+                     "subgoal_hit"), axes=None, colors: dict | None = None, ncols: int | None = None):
+    """Curves of the instruments of several runs side by side. Returns the figure.
 
-    ``subgoal_hit`` is the share of level ``level + 1``'s subgoals that level ``level`` reached.
+    ``runs`` = {label: run_dir} (one line each) or {label: [run_dir, ...]} (a group: one colour, one line per run,
+    one legend entry). ``colors`` = {label: colour} (default: the tab10 cycle). ``ncols`` wraps the panels into a
+    grid (default: one row). The legend sits outside the panels, below them. ``subgoal_hit`` is the share of level
+    ``level + 1``'s subgoals that level ``level`` reached.
     """
     import matplotlib.pyplot as plt
 
     from hrl_edu.runs import read_metrics
 
     if axes is None:
-        fig, axes = plt.subplots(1, len(keys), figsize=(3.1 * len(keys), 2.8), constrained_layout=True)
+        ncols = len(keys) if ncols is None else int(ncols)
+        nrows = -(-len(keys) // ncols)
+        fig, axes = plt.subplots(nrows, ncols, figsize=(3.1 * ncols, 2.6 * nrows + 0.6), constrained_layout=True,
+                                 squeeze=False)
+        for ax in np.asarray(axes).flat[len(keys):]:
+            ax.set_visible(False)
     else:
         fig = np.asarray(axes).flat[0].figure
     titles = {
-        "eval_success_rate": "greedy success",
-        "sat": f"level {level}: share |u| > 3",
-        "q_sens": f"level {level}: Q(pi) - Q(random)",
-        "logit_out6": f"level {level}: logits beyond +-6",
-        "r0_hg": f"level {level}: hindsight goals met",
-        "subgoal_hit": f"level {level}: subgoals reached",
+        "eval_success_rate": ("greedy success", "share of episodes"),
+        "sat": (f"level {level}: actor outputs with |u| > 3", "share of outputs"),
+        "q_sens": (f"level {level}: Q(pi) - Q(random)", "Q difference"),
+        "logit_out6": (f"level {level}: critic logits beyond +-6", "share of logits"),
+        "r0_hg": (f"level {level}: hindsight goals already met", "share of relabels"),
+        "subgoal_hit": (f"level {level}: subgoals reached", "share of subgoals"),
     }
-    for label, run_dir in runs.items():
-        rows = read_metrics(run_dir)
-        x = np.array([r["env_steps"] for r in rows]) / 1000
-        for ax, key in zip(np.asarray(axes).flat, keys, strict=False):
-            col = key if key == "eval_success_rate" else (
-                f"l{level + 1}_subgoal_success" if key == "subgoal_hit" else f"l{level}_{key}")
-            y = np.array([r.get(col, np.nan) for r in rows], dtype=float)
-            ax.plot(x, y, label=label)
-            ax.set_title(titles.get(key, key), fontsize=9)
-            ax.set_xlabel("env steps (k)")
-    np.asarray(axes).flat[0].legend(fontsize=8)
+    colors = dict(colors or {})
+    for n, (label, dirs) in enumerate(runs.items()):
+        dirs = [dirs] if isinstance(dirs, (str, Path)) else list(dirs)
+        colour = colors.get(label, plt.cm.tab10.colors[n % 10])
+        for j, run_dir in enumerate(dirs):
+            rows = read_metrics(run_dir)
+            x = np.array([r["env_steps"] for r in rows]) / 1000
+            for ax, key in zip(np.asarray(axes).flat, keys, strict=False):
+                col = key if key == "eval_success_rate" else (
+                    f"l{level + 1}_subgoal_success" if key == "subgoal_hit" else f"l{level}_{key}")
+                y = np.array([r.get(col, np.nan) for r in rows], dtype=float)
+                ax.plot(x, y, color=colour, alpha=0.75 if len(dirs) > 1 else 1.0,
+                        label=(f"{label} ({len(dirs)} runs)" if len(dirs) > 1 else label) if j == 0 else None)
+    for ax, key in zip(np.asarray(axes).flat, keys, strict=False):
+        title, ylabel = titles.get(key, (key, key))
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("env steps (thousands)")
+        ax.set_ylabel(ylabel, fontsize=8)
+        ax.grid(alpha=0.3)
+    handles, labels = np.asarray(axes).flat[0].get_legend_handles_labels()
+    constrained = type(fig.get_layout_engine()).__name__ == "ConstrainedLayoutEngine"
+    fig.legend(handles, labels, loc="outside lower center" if constrained else "lower center",
+               ncols=min(len(labels), 4), fontsize=8, frameon=False)
     return fig

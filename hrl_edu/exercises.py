@@ -616,3 +616,115 @@ EXERCISES: dict[str, list[tuple[str, str]]] = {
     "09_reading_a_failing_run": [("check_saturation", "the saturation instrument"),
                                  ("check_verdict", "a verdict from Welch's interval, inconclusive when it spans 0")],
 }
+
+
+# ---------------------------------------------------------------------------------------------------------
+# tutorial 10 (added after EXERCISES above; registered at the end)
+
+
+def _maze_probe(seed: int = 0, steps: int = 12):
+    """(observations (N, D), achieved goals (N, G)) of one seeded PointMaze_UMaze-v3 reset and random steps."""
+    import gymnasium as gym
+
+    from hrl_edu.envs import robotics
+
+    robotics.register()
+    env = gym.make("PointMaze_UMaze-v3")
+    obs, _ = env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    states, achieved = [obs["observation"]], [obs["achieved_goal"]]
+    for _ in range(steps):
+        obs, *_ = env.step(rng.uniform(-1, 1, 2).astype(np.float32))
+        states.append(obs["observation"])
+        achieved.append(obs["achieved_goal"])
+    env.close()
+    return np.array(states, dtype=np.float64), np.array(achieved, dtype=np.float64)
+
+
+def check_goal_dims(fn) -> bool:
+    """Exercise 10: ``fn(observations, achieved)`` (``(N, D)`` and ``(N, G)`` arrays of probed states) = the ``G``
+    observation indices whose entry equals each achieved-goal coordinate at *every* probed state (an int array), or
+    None when some coordinate has no such entry (AntMaze: the adapter must append the achieved goal)."""
+    from hrl_edu.envs import adapter
+
+    obs, ag = _maze_probe()
+    rng = np.random.default_rng(3)
+    # the goal at entries 4 and 1 of a 6-d state; entry 2 equals the goal's x at the first state only
+    moved = rng.normal(size=(8, 6))
+    moved_ag = moved[:, [4, 1]].copy()
+    moved[0, 2] = moved_ag[0, 0]
+    hidden = rng.normal(size=(8, 5))                      # AntMaze-like: the position is nowhere in the state
+    hidden_ag = rng.normal(size=(8, 2))
+    cases = [("PointMaze_UMaze-v3's probe", obs, ag), ("a state with the goal at entries 4 and 1", moved, moved_ag),
+             ("a state without the achieved goal", hidden, hidden_ag)]
+    for what, o, g in cases:
+        try:
+            got = fn(o.copy(), g.copy())
+        except NotImplementedError:
+            return _not_solved(getattr(fn, "__name__", "your function"))
+        want = adapter._find_goal_dims(list(zip(o, g, strict=True)))
+        if want is None:
+            assert got is None, (f"{what}: no observation entry equals the achieved goal at every state, so the answer "
+                                 f"is None (the adapter then appends it); you returned {got}")
+            continue
+        assert got is not None, f"{what}: expected the indices {want.tolist()}; you returned None"
+        got = np.asarray(got).reshape(-1)
+        assert got.shape == want.shape, (f"{what}: one index per goal coordinate ({want.size}); you returned "
+                                         f"{got.tolist()}")
+        assert np.issubdtype(got.dtype, np.integer), f"{what}: indices are integers; got dtype {got.dtype}"
+        if not np.array_equal(got, want):
+            k = int(np.flatnonzero(got != want)[0])
+            off = np.abs(o[:, got[k]] - g[:, k]) if 0 <= got[k] < o.shape[1] else None
+            hint = (f"entry {got[k]} equals goal coordinate {k} at {int((off < 1e-9).sum())} of the {len(o)} states "
+                    "only: it must match at every state" if off is not None and (off < 1e-9).any()
+                    else f"entry {got[k]} is not goal coordinate {k} (compare each column of the observations with "
+                         "each column of the achieved goals)")
+            raise AssertionError(f"{what}: expected {want.tolist()}, got {got.tolist()}: {hint}")
+    print("correct: the entries equal to the achieved goal at every probed state, in goal order, or None")
+    return True
+
+
+def check_threshold(fn) -> bool:
+    """Exercise 10: ``fn(reward, achieved)`` = the largest offset ``d`` of the goal along coordinate 0 for which
+    ``reward(achieved, goal)`` (-1 missed / 0 reached) still says reached, to within 1e-6, by bisection."""
+    import gymnasium as gym
+
+    from hrl_edu.envs import GoalEnvAdapter, robotics
+
+    robotics.register()
+    maze = GoalEnvAdapter(gym.make("PointMaze_UMaze-v3"))
+    ag0 = np.array([0.3, -0.2])
+
+    def strict(thr):
+        return lambda a, g, info=None: -(np.abs(np.asarray(g) - np.asarray(a)) >= thr).any(-1).astype(np.float64)
+
+    def euclid(thr):
+        return lambda a, g, info=None: -(np.linalg.norm(np.asarray(g) - np.asarray(a), axis=-1) > thr).astype(np.float64)
+
+    cases = [("PointMaze_UMaze-v3 (adapted)", maze.compute_reward, 0.45), ("a per-coordinate 0.05", strict(0.05), 0.05),
+             ("a Euclidean 2.7", euclid(2.7), 2.7), ("a per-coordinate 120.0", strict(120.0), 120.0)]
+    for what, reward, want in cases:
+        try:
+            got = fn(reward, ag0.copy())
+        except NotImplementedError:
+            maze.close()
+            return _not_solved(getattr(fn, "__name__", "your function"))
+        if got is None:
+            maze.close()
+            raise AssertionError(f"{what}: you returned None; return the distance as a float")
+        got = float(got)
+        reached = float(np.asarray(reward(ag0, ag0 + np.array([got, 0.0])))) == 0.0
+        if abs(got - want) > 1e-6:
+            maze.close()
+            raise AssertionError(
+                f"{what}: the threshold is {want}; you returned {got:.6g}, which the reward counts as "
+                + ("reached, so a larger offset might be too (keep bisecting: lo = mid when mid is reached)" if reached
+                   else "missed (the answer must still count as reached: hi = mid when mid is missed)")
+                + ("; start the bracket wide enough to hold the threshold (e.g. hi = 1e3)" if want > 10 else ""))
+    maze.close()
+    print("correct: the largest offset that still counts as reached, found by bisection")
+    return True
+
+
+EXERCISES["10_bring_your_own_task"] = [("check_goal_dims", "which observation entries are the achieved goal"),
+                                       ("check_threshold", "the success threshold, measured by bisection")]

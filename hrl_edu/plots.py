@@ -77,15 +77,17 @@ def learning_curves(
     colours: Mapping[str, str] | None = None,
 ):
     """Mean over seeds with a shaded band (``std``: one sample standard deviation, ddof=1; or ``minmax``) for each
-    labelled group of runs. A group of one run has no std band.
+    labelled group of runs, or (``seeds``) the mean with every seed's own curve drawn thin, which keeps groups whose
+    bands would overlap apart. A group of one run has no std band. The legend sits outside the axes, to the right,
+    so it never covers a curve.
 
     A label found in ``colours`` (or else in :data:`LABEL_COLOURS`) gets that colour; others take the next of
     matplotlib's cycle.
     """
     import matplotlib.pyplot as plt
 
-    if spread not in ("std", "minmax"):
-        raise ValueError(f"spread must be 'std' or 'minmax'; got {spread!r}")
+    if spread not in ("std", "minmax", "seeds"):
+        raise ValueError(f"spread must be 'std', 'minmax' or 'seeds'; got {spread!r}")
     if ax is None:
         _, ax = plt.subplots(figsize=(6, 3.5))
     for label, dirs in groups.items():
@@ -96,14 +98,23 @@ def learning_curves(
         if metric.endswith("success_rate"):  # a rate's band stays inside [0, 1]
             lo, hi = np.clip(lo, 0, 1), np.clip(hi, 0, 1)
         colour = (colours or {}).get(label, LABEL_COLOURS.get(label))
-        (line,) = ax.plot(xs, mean, label=f"{label} (n={len(dirs)})", **({"color": colour} if colour else {}))
-        ax.fill_between(xs, lo, hi, color=line.get_color(), alpha=0.2)
+        (line,) = ax.plot(xs, mean, lw=2, label=f"{label} (n={len(dirs)})", **({"color": colour} if colour else {}))
+        if spread == "seeds":
+            for y in ys:
+                ax.plot(xs, y, color=line.get_color(), lw=0.7, alpha=0.45)
+        else:
+            ax.fill_between(xs, lo, hi, color=line.get_color(), alpha=0.2)
     ax.set_xlabel("env steps")
-    ax.set_ylabel(metric.replace("_", " "))
+    ylabel = metric.replace("_", " ")
+    if metric.endswith("success_rate"):
+        ylabel += " (share of episodes)"
+    ax.set_ylabel(ylabel)
     if metric.endswith("success_rate"):
         ax.set_ylim(-0.03, 1.03)
     ax.grid(alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
+    what = {"std": "line: mean; band: ± 1 std over seeds", "minmax": "line: mean; band: min-max over seeds",
+            "seeds": "thick: mean; thin: each seed"}[spread]
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, title=what, title_fontsize=7, frameon=False)
     if title:
         ax.set_title(title)
     return ax
@@ -147,4 +158,27 @@ def arena(env, ax=None):
     ax.set_xlim(-lim, lim)
     ax.set_ylim(-lim, lim)
     ax.set_aspect("equal")
+    if not ax.get_xlabel():
+        ax.set_xlabel("x (m)")
+    if not ax.get_ylabel():
+        ax.set_ylabel("y (m)")
     return ax
+
+
+def small_multiples(n: int, ncols: int = 3, panel=(3.2, 2.4), sharey: bool = True, title: str | None = None):
+    """A grid of ``n`` small panels (one per seed, say) in a constrained-layout figure, unused panels hidden:
+    ``fig, axes = small_multiples(5)``; ``axes`` is flat, of length ``n``. For curves whose bands would overlap
+    into one smear when drawn on one axes."""
+    import matplotlib.pyplot as plt
+
+    if n < 1:
+        raise ValueError(f"small_multiples needs at least one panel; got n={n}")
+    ncols = max(1, min(int(ncols), n))
+    nrows = -(-n // ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(panel[0] * ncols, panel[1] * nrows + (0.4 if title else 0)),
+                             sharex=True, sharey=sharey, squeeze=False, constrained_layout=True)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    return fig, list(axes.flat[:n])

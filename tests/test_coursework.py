@@ -23,13 +23,13 @@ import grade  # noqa: E402
 
 from hrl_edu import exercises  # noqa: E402
 
-#: the tutorials with exercises: every one of the course path 00-08 (test below), and later ones that add them
+#: the tutorials with exercises: every one of the course path 00-10 (test below)
 TUTORIALS = sorted(p for p in (ROOT / "tutorials").glob("[0-9][0-9]_*.ipynb") if p.stem in exercises.EXERCISES)
 
 
 def test_every_tutorial_of_the_course_path_has_exercises():
-    course = {p.stem for p in (ROOT / "tutorials").glob("0[0-8]_*.ipynb")}
-    assert len(course) == 9 and course <= set(exercises.EXERCISES), sorted(course - set(exercises.EXERCISES))
+    course = {p.stem for p in (ROOT / "tutorials").glob("[0-9][0-9]_*.ipynb")}
+    assert len(course) == 11 and course <= set(exercises.EXERCISES), sorted(course - set(exercises.EXERCISES))
 #: library code that answers an exercise: printed only after the tutorial's first exercise
 GIVEAWAYS = {
     "00": ["getsource(success_reward)"],
@@ -38,6 +38,7 @@ GIVEAWAYS = {
     "03": ["getsource(nets.Critic.forward)", "getsource(hac.subgoal_penalty)", "getsource(hac.hindsight_action)"],
     "05": ["getsource(curiosity.normalise)", "getsource(curiosity.RunningMinMax)"],
     "06": ["getsource(reg.slowness_loss)", "getsource(reg.select_stable)"],
+    "10": ["getsource(adapter._find_goal_dims)", "getsource(GoalEnvAdapter._bisect_threshold)"],
 }
 
 

@@ -31,6 +31,11 @@ nb_ipywidgets_js = {"hrl-widgets.js": {}}
 html_static_path = ["_static"]
 html_css_files = ["hrl-edu.css"]
 
+# docstrings write absolute values as |x|: in reST that is a substitution reference, so each is defined to print
+# itself (the API pages are .rst files, which get this prolog)
+rst_prolog = "\n".join(f".. |{name}| replace:: \\|{name}\\|" for name in ("x", "y", "u", "q1", "pre-tanh"))
+napoleon_use_ivar = True          # "Attributes:" sections as fields: no second description of the same attribute
+autodoc_inherit_docstrings = False  # gymnasium's own docstrings (Env.step ...) are not ours to render
 autodoc_member_order = "bysource"
 autodoc_default_options = {"members": True, "undoc-members": False, "show-inheritance": False}
 autodoc_mock_imports = []
@@ -39,3 +44,16 @@ html_theme = "alabaster"
 html_title = "hrl-edu: hierarchical RL you can read, run and check"
 html_theme_options = {"description": "Hierarchical RL you can read, run and check", "page_width": "1180px",
                       "sidebar_width": "240px"}
+
+
+def _skip_builtin_docs(app, what, name, obj, skip, options):
+    """A module constant (a dict, a tuple) has its type's docstring ("dict() -> new empty dictionary ..."):
+    it is not documentation of the constant, so the constant is left out unless it has a doc-comment."""
+    doc = getattr(obj, "__doc__", None)
+    if what == "module" and not callable(obj) and doc is not None and doc == type(obj).__doc__:
+        return True
+    return None
+
+
+def setup(app):
+    app.connect("autodoc-skip-member", _skip_builtin_docs)

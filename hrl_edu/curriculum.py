@@ -32,14 +32,14 @@ practised ones (with none practised, every variant is uniform).
 probability, so a sub-goal that is failing gets practised least: the opposite of a curriculum that pushes the
 frontier. So :class:`DynamicCurriculum` offers three variants side by side, and tutorial 08 compares them:
 
-=====================  ======================================================================
-``variant``            probability
-=====================  ======================================================================
-``"paper"``            :math:`\propto \exp(-D_i/\tau)` (as written: favours easy sub-goals)
-``"reverse"``          :math:`\propto \exp(+D_i/\tau)` (favours hard sub-goals)
-``"learning_progress"`` :math:`\propto \exp(LP_i/\tau)`, :math:`LP_i = |\bar s^{fast}_i - \bar s^{slow}_i|`
-                        (absolute change of the success rate: practise what is changing)
-=====================  ======================================================================
+=======================  ======================================================================
+``variant``              probability
+=======================  ======================================================================
+``"paper"``              :math:`\propto \exp(-D_i/\tau)` (as written: favours easy sub-goals)
+``"reverse"``            :math:`\propto \exp(+D_i/\tau)` (favours hard sub-goals)
+``"learning_progress"``  :math:`\propto \exp(LP_i/\tau)`, :math:`LP_i = |\bar s^{fast}_i - \bar s^{slow}_i|`
+                         (absolute change of the success rate: practise what is changing)
+=======================  ======================================================================
 
 As :math:`\tau \to \infty` every variant tends to uniform; as :math:`\tau \to 0` to the arg-max of its score.
 """

@@ -421,8 +421,8 @@ def hindsight_goal_transitions(
             each relabelling *every* transition (:func:`hrl_edu.her.hac_relabel_episode`).
 
     Returns:
-        ``{"row": (n,) int64 index of the source transition in the attempt, "goal": (n, goal_dim),
-        "reward": (n,), "terminated": (n,)}`` with :math:`g' = \phi_i(s'_{t'})`,
+        a dict: ``row`` (n,) int64 index of the source transition in the attempt, ``goal`` (n, goal_dim),
+        ``reward`` (n,) and ``terminated`` (n,), with :math:`g' = \phi_i(s'_{t'})`,
         :math:`r = r(\phi_i(s'_t), g')` and terminated :math:`= [r = 0]`.
     """
     next_achieved = np.asarray(next_achieved, dtype=np.float32)

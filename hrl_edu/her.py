@@ -1,7 +1,7 @@
 r"""Hindsight Experience Replay (HER) as pure functions over an :class:`~hrl_edu.replay.EpisodeReplay`.
 
 Idea (Andrychowicz et al., 2017, "Hindsight Experience Replay", arXiv:1707.01495)
---------------------------------------------------------------------------------
+---------------------------------------------------------------------------------
 With a sparse goal reward an agent that never reaches its goal :math:`g` only ever sees
 :math:`r = -1` and learns nothing. But every failed episode *did* reach somewhere: had the goal
 been a state the agent actually visited, the same actions would have been a success. HER

@@ -30,13 +30,13 @@ targets and temperature) sees :math:`(s, \text{target}_i)` and gets the sparse s
 a shaping term (``HSACConfig.shaping``, :mod:`hrl_edu.shaping`), with potential
 :math:`\Phi(s) = -\lVert \phi_i(s) - \text{target}_i \rVert / \text{potential\_scale}`:
 
-=========  ==================================================================  ===================
-``form``   sub-controller reward at step t                                     keeps optimal policy
-=========  ==================================================================  ===================
-``ng``     :math:`r^{sub}_t + \gamma\,(1-d)\,\Phi(s_{t+1}) - \Phi(s_t)`       yes (telescopes)
-``paper``  :math:`r^{sub}_t + \Phi(s_{t+1}) - \Phi(s_0)`, :math:`s_0` = option start  no
-``none``   :math:`r^{sub}_t = 0` on sub-goal success, else :math:`-1`          (sparse)
-=========  ==================================================================  ===================
+=========  ================================================================================  ====================
+``form``   sub-controller reward at step t                                                   keeps optimal policy
+=========  ================================================================================  ====================
+``ng``     :math:`r^{sub}_t + \gamma\,(1-d)\,\Phi(s_{t+1}) - \Phi(s_t)`                      yes (telescopes)
+``paper``  :math:`r^{sub}_t + \Phi(s_{t+1}) - \Phi(s_0)`, :math:`s_0` = option start         no
+``none``   :math:`r^{sub}_t = 0` on sub-goal success, else :math:`-1`                        (sparse)
+=========  ================================================================================  ====================
 
 Inside an option the sub-controllers also use hindsight targets (``her_k``, default 4: 80% of each
 batch gets a target the option reached later, with reward, shaping and terminal flag recomputed,

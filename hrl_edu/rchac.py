@@ -107,7 +107,7 @@ class HACRegConfig:
     subgoal_bound: float = 1.0
     """b: the top level's actions lie in [-b, b] per latent dimension (in phi / latent_scale units)."""
     threshold: float = 0.1
-    """epsilon: level 0 reached its target when every |phi_bar(s') - z*|_k < epsilon."""
+    """epsilon: level 0 reached its target when every ``|phi_bar(s') - z*|_k < epsilon``."""
     latent_scale: float = 10.0
     """kappa: HAC sees phi(s) / kappa (HESS-sized latent values saturate HAC's networks, see the trap)."""
     store_size: int = 200_000

@@ -100,9 +100,9 @@ def goal_fields(obs_dim: int, goal_dim: int, act_dim: int) -> dict[str, tuple[in
         act_dim: size of the action.
 
     Returns:
-        ``{"obs": (obs_dim,), "achieved_goal": (goal_dim,), "desired_goal": (goal_dim,),
-        "action": (act_dim,), "reward": (), "next_obs": (obs_dim,),
-        "next_achieved_goal": (goal_dim,), "terminated": ()}``
+        field name -> shape: ``obs`` (obs_dim,), ``achieved_goal`` (goal_dim,), ``desired_goal`` (goal_dim,),
+        ``action`` (act_dim,), ``reward`` (), ``next_obs`` (obs_dim,), ``next_achieved_goal`` (goal_dim,),
+        ``terminated`` ().
     """
     dims = {"obs_dim": obs_dim, "goal_dim": goal_dim, "act_dim": act_dim}
     for name, value in dims.items():

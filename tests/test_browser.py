@@ -1,7 +1,10 @@
 """The tutorials' knobs in a real browser: JupyterLab started here, each notebook run in headless Chromium.
 
 For tutorial 08's temperature slider, and the eta (05) and H (03) sliders: the figure must be drawn on first render,
-before anyone touches the slider, and must change when the slider is dragged. Needs Debian's ``chromium`` and the
+before anyone touches the slider, and must change when the slider is dragged, and what it shows must follow the
+slider: each PNG carries what it plots (``hrl_edu.widgets.figure_summary``: the value drawn, titles, bar heights,
+image ranges), read back here from the image the browser shows. The value drawn and the value in the figure's title
+must be the slider's readout, and the plotted numbers must move as the notebook's maths says they do (:data:`EXPECT`). Needs Debian's ``chromium`` and the
 ``playwright`` package (its driver ships in the wheel; no browser is downloaded). Under CI both must be present:
 the test fails rather than skips.
 """
@@ -48,6 +51,76 @@ PIXELS = """(sel) => {
   }
   return [h, ink, c.width, c.height];
 }"""
+
+
+# what the shown image says it plots: the JSON text chunk hrl_edu.widgets.render_png writes into every PNG
+SUMMARY = """async (sel) => {
+  const im = document.querySelector(sel);
+  if (!im || !im.src) return null;
+  const buf = new Uint8Array(await (await fetch(im.src)).arrayBuffer());
+  const view = new DataView(buf.buffer), text = new TextDecoder('latin1');
+  for (let pos = 8; pos + 8 <= buf.length; ) {
+    const len = view.getUint32(pos), kind = text.decode(buf.subarray(pos + 4, pos + 8));
+    if (kind === 'tEXt') {
+      const data = buf.subarray(pos + 8, pos + 8 + len), nul = data.indexOf(0);
+      if (text.decode(data.subarray(0, nul)) === 'hrl-edu-figure') return JSON.parse(text.decode(data.subarray(nul + 1)));
+    }
+    pos += 12 + len;
+  }
+  return null;
+}"""
+
+
+def _title_number(summary, pattern):
+    import re
+
+    titles = " | ".join(ax["title"] for ax in summary["axes"])
+    found = re.search(pattern, titles)
+    assert found, f"no {pattern!r} in the figure's titles {titles!r}"
+    return float(found.group(1))
+
+
+def _paper_max(s):
+    return max(s["axes"][0]["bars"][0])        # the 'paper' curriculum's largest probability
+
+
+def _check_08(before, after):
+    # P = softmax(-D / tau): a lower temperature sharpens it, so the largest probability grows as tau falls
+    for s in (before, after):
+        assert all(abs(sum(b) - 1) < 1e-3 for b in s["axes"][0]["bars"]), f"probabilities must sum to 1: {s['axes'][0]['bars']}"
+    assert (_paper_max(after) - _paper_max(before)) * (after["value"] - before["value"]) < 0, (
+        f"tau {before['value']} -> {after['value']}: the largest P went {_paper_max(before)} -> {_paper_max(after)}")
+
+
+def _check_05(before, after):
+    # r = eta r_e + (1 - eta) r_c, and r_e (-1 off the goal) lies below r_c: the map's mean falls as eta grows
+    m0, m1 = before["axes"][0]["images"][0]["mean"], after["axes"][0]["images"][0]["mean"]
+    assert (m1 - m0) * (after["value"] - before["value"]) < 0, (
+        f"eta {before['value']} -> {after['value']}: the mean reward on the map went {m0} -> {m1}")
+
+
+def _check_03(before, after):
+    # the map shows max(Q, -H): it never goes below the H shown, and the reachable share grows with H
+    for s in (before, after):
+        low = s["axes"][0]["images"][0]["min"]
+        assert low >= -s["value"] - 1e-4, f"H = {s['value']}: the map goes down to {low}, below -H"
+    share = [_title_number(s, r"reachable share (\d+)%") for s in (before, after)]
+    assert (share[1] - share[0]) * (after["value"] - before["value"]) >= 0, f"H {before['value']} -> {after['value']}: {share}"
+
+
+#: notebook -> (the slider's value as the figure's title writes it, what must hold between two pictures)
+EXPECT = {"08_hsac_dcl.ipynb": (r"tau = ([\d.]+)", _check_08), "05_curiosity.ipynb": (r"eta = ([\d.]+)", _check_05),
+          "03_hierarchical_actor_critic.ipynb": (r"H = (\d+)", _check_03)}
+
+
+def _shows_the_readout(name, summary, readout):
+    """The picture is the one for the slider's current value: the value drawn and the title's equal the readout."""
+    value = float(readout)
+    assert summary is not None, f"{name}: the figure's PNG carries no summary (hrl_edu.widgets.render_png)"
+    tol = 0.006 + 0.006 * abs(value)          # the readout and the title round to 2-3 significant digits
+    assert abs(summary["value"] - value) <= tol, f"{name}: the figure was drawn for {summary['value']}, the slider reads {readout}"
+    shown = _title_number(summary, EXPECT[name][0])
+    assert abs(shown - value) <= tol, f"{name}: the figure's title shows {shown}, the slider reads {readout}"
 
 
 def _require():
@@ -151,6 +224,8 @@ def test_knob_is_drawn_on_first_render_and_redrawn_when_moved(lab, browser, name
         handle = page.locator(f"{scope} .hrl-edu-slider .noUi-handle").first
         readout = page.locator(f"{scope} .hrl-edu-slider .widget-readout").first
         before = readout.inner_text()
+        shown_before = page.evaluate(SUMMARY, figure)
+        _shows_the_readout(name, shown_before, before)
         handle.scroll_into_view_if_needed()
         page.wait_for_timeout(500)
         box = handle.bounding_box()
@@ -171,5 +246,9 @@ def test_knob_is_drawn_on_first_render_and_redrawn_when_moved(lab, browser, name
         after = page.evaluate(PIXELS, figure)
         assert readout.inner_text() != before, f"{name}: the slider's value did not change ({before})"
         assert after[0] != first[0] and after[1] > 0, f"{name}: the figure did not change when the slider moved"
+        page.wait_for_timeout(1000)   # let a redraw in flight land before reading what the figure shows
+        shown_after = page.evaluate(SUMMARY, figure)
+        _shows_the_readout(name, shown_after, readout.inner_text())
+        EXPECT[name][1](shown_before, shown_after)
     finally:
         page.close()

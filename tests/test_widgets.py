@@ -30,3 +30,26 @@ def test_bad_input_is_a_clear_error():
         widgets.figure_slider(_draw, 0.5)
     with pytest.raises(ZeroDivisionError):   # an error in draw shows at once, not inside a callback
         widgets.figure_slider(lambda fig, v: 1 / 0, FloatSlider())
+
+
+def test_each_picture_says_what_it_shows():
+    """The summary in the PNG is the figure's own content (read back from the artists), for the value drawn."""
+    import numpy as np
+
+    def draw(fig, a):
+        ax = fig.add_subplot()
+        ax.plot([0, 1, 2], [0, a, 2 * a])
+        ax.bar([0, 1], [a, 1 - a])
+        ax.imshow(np.full((3, 3), a))
+        ax.set_title(f"a = {a:.2f}")
+
+    box = widgets.figure_slider(draw, FloatSlider(value=0.25, min=0, max=1))
+    s = widgets.read_summary(box.image.value)
+    assert s["value"] == 0.25 and s["axes"][0]["title"] == "a = 0.25"
+    assert s["axes"][0]["lines"] == [[0.0, 0.25, 0.5]] and s["axes"][0]["bars"] == [[0.25, 0.75]]
+    assert s["axes"][0]["images"] == [{"min": 0.25, "max": 0.25, "mean": 0.25}]
+    box.slider.value = 0.75
+    s = widgets.read_summary(box.image.value)
+    assert s["value"] == 0.75 and s["axes"][0]["bars"] == [[0.75, 0.25]]
+    with pytest.raises(ValueError, match="PNG bytes"):
+        widgets.read_summary(b"not a png")

@@ -6,7 +6,7 @@ stay with the instructor), executed at the budget in ``HRL_EDU_BUDGET`` (``make 
 ``standard``; CI builds at ``smoke``) so the pages show their plots and videos. The build fails on any Sphinx warning
 (a broken cross-reference, a missing page, a notebook problem), on a cell error, and on a broken link: every relative
 link and anchor of the written HTML is checked after the build (external links are not followed: the build needs no
-network). Warnings about the reST markup *inside a docstring* are printed, counted, but not fatal.
+network). Warnings are errors, those about the reST markup inside a docstring included (they are listed apart).
 """
 
 from __future__ import annotations
@@ -85,7 +85,7 @@ def broken_links(site: Path) -> list[str]:
     return bad
 
 
-#: warnings about the reST markup of a docstring (reported, not fatal): everything else fails the build
+#: warnings about the reST markup of a docstring: listed apart, and fatal like every other warning
 DOCSTRING_MARKUP = ("docstring of ", "duplicate object description of hrl_edu.")
 
 
@@ -119,7 +119,8 @@ def build(out: Path, execute: bool = True, budget: str | None = None, assignment
     for line in (src / "api.md").read_text().splitlines():   # one page per module listed in api.md's toctree
         if line.startswith("api/"):
             module = line[4:].strip()
-            (src / "api" / f"{module}.md").write_text(f"# `{module}`\n\n```{{eval-rst}}\n.. automodule:: {module}\n```\n")
+            title = f"``{module}``"   # an .rst page: it gets conf.py's rst_prolog, and no Markdown heading anchors
+            (src / "api" / f"{module}.rst").write_text(f"{title}\n{'=' * len(title)}\n\n.. automodule:: {module}\n")
     (src / "tutorials").mkdir()
     for name, student in built.items():
         shutil.copy(student, src / "tutorials" / f"{name}.ipynb")
@@ -139,8 +140,8 @@ def build(out: Path, execute: bool = True, budget: str | None = None, assignment
         raise SystemExit(f"sphinx failed (exit {proc.returncode}): see the warnings and errors above")
     fatal, markup = classify(warnings.read_text() if warnings.exists() else "")
     if markup:
-        print(f"{len(markup)} docstring markup warnings (reST in the library's docstrings; the pages still build):")
-        print("  " + "\n  ".join(markup[:10]) + ("\n  ..." if len(markup) > 10 else ""))
+        raise SystemExit(f"{len(markup)} docstring markup warnings (reST in the library's docstrings):\n  "
+                         + "\n  ".join(markup))
     if fatal:
         raise SystemExit("the site has errors (broken references, notebook problems, ...):\n  " + "\n  ".join(fatal))
     bad = broken_links(out)

@@ -227,3 +227,20 @@ def test_grading_rejects_bad_input(built, tmp_path):
     with pytest.raises(SystemExit, match="not a built course"):
         _write(tmp_path / "one", "s", "{}")
         grade.grade(tmp_path / "one", tmp_path / "out", course=tmp_path)
+
+
+def test_make_lab_copies_new_student_notebooks_and_keeps_a_students_own(tmp_path):
+    """`make lab` (tools/assignments.py --work DIR) copies each student notebook once: a student's edited copy stays."""
+    import assignments
+
+    built = {}
+    for name in ("00_a", "01_b"):
+        built[name] = tmp_path / "student" / f"{name}.ipynb"
+        built[name].parent.mkdir(exist_ok=True)
+        built[name].write_text(f"fresh {name}")
+    work = tmp_path / "coursework"
+    assert sorted(p.name for p in assignments.copy_new(built, work)) == ["00_a.ipynb", "01_b.ipynb"]
+    (work / "00_a.ipynb").write_text("my answers")
+    built["00_a"].write_text("rebuilt 00_a")
+    assert assignments.copy_new(built, work) == []
+    assert (work / "00_a.ipynb").read_text() == "my answers" and (work / "01_b.ipynb").read_text() == "fresh 01_b"

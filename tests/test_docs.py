@@ -52,7 +52,8 @@ def test_site_builds_at_smoke_with_tutorials_api_and_guide(course_build, tmp_pat
                              assignments_dir=executed if reuse else course_build)
     site = index.parent
     for page in ("instructor_guide.html", "reference.html", "api.html", "tutorials/00_setup_and_rendering.html",
-                 "tutorials/08_hsac_dcl.html", "api/hrl_edu.exercises.html"):
+                 "tutorials/08_hsac_dcl.html", "tutorials/10_bring_your_own_task.html", "api/hrl_edu.exercises.html",
+                 "api/hrl_edu.envs.adapter.html", "api/hrl_edu.envs.robotics.html"):
         assert (site / page).exists(), f"{page} missing from the site"
     api = (site / "api" / "hrl_edu.exercises.html").read_text() + (site / "api" / "hrl_edu.widgets.html").read_text()
     assert "check_td_target" in api and "figure_slider" in api, "the API reference is made from the docstrings"
@@ -61,3 +62,30 @@ def test_site_builds_at_smoke_with_tutorials_api_and_guide(course_build, tmp_pat
     assert "BEGIN SOLUTION" not in t01 and "reward + gamma * (1.0 - terminated) * q_next" not in t01, "no answers on the site"
     assert "<img" in (site / "tutorials" / "03_hierarchical_actor_critic.html").read_text(), "plots are on the pages"
     assert build_docs.broken_links(site) == []
+    assert_works_offline(site)
+
+
+def assert_works_offline(site):
+    """Every script, style sheet and image of every page comes from the site itself: MathJax and the widget renderer
+    included (a CDN would leave the maths raw and the slider figures blank with the network off)."""
+    import re
+
+    remote = []
+    for page in site.rglob("*.html"):
+        for tag, url in re.findall(r'<(script|link|img)\b[^>]*?(?:src|href)="((?:https?:)?//[^"]+)"', page.read_text()):
+            if tag != "link" or "stylesheet" in url or url.endswith(".css"):
+                remote.append(f"{page.relative_to(site)}: <{tag}> {url}")
+    assert not remote, "pages load from the network:\n" + "\n".join(remote[:10])
+    assert (site / "_static" / "mathjax" / "tex-chtml.js").exists(), "MathJax is not in the site"
+    guide = (site / "instructor_guide.html").read_text()
+    assert "_static/mathjax/tex-chtml.js" in (site / "tutorials" / "09_reading_a_failing_run.html").read_text() + guide
+    t08 = (site / "tutorials" / "08_hsac_dcl.html").read_text()
+    assert "hrl-widgets.js" in t08 and "application/vnd.jupyter.widget-state+json" in t08, "no widget state or renderer"
+
+
+def test_offline_check_finds_a_cdn_script(tmp_path):
+    (tmp_path / "_static" / "mathjax").mkdir(parents=True)
+    (tmp_path / "_static" / "mathjax" / "tex-chtml.js").write_text("")
+    _page(tmp_path / "a.html", '<script src="https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-chtml.js"></script>')
+    with pytest.raises(AssertionError, match="pages load from the network"):
+        assert_works_offline(tmp_path)

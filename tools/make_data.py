@@ -54,6 +54,7 @@ ENTRIES = {
     "learn_causal": ("hac", "CausalDependency-v0", 100_000, (0,), LEARN),
     "learn_ant": ("hac", "AntReacher-v0", 180_000, (0,), LEARN),
     # tutorial 10's trained hierarchy on a gymnasium-robotics maze (through the adapter), played on video there
+    # (the shipped run was stopped after an evaluation before its last steps: its manifest entry's note says where)
     "maze_hac2": ("hac", "PointMaze_UMaze-v3", 60_000, (0,), {"levels": "2", "eval_every": "5000",
                                                              "eval_episodes": "20"}),
 }

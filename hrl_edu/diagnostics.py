@@ -1,6 +1,6 @@
 r"""Instruments that say *why* a goal-conditioned actor-critic run fails, and a reading of them.
 
-A sparse-reward run that stays at 0 success looks the same whatever broke. Four measurements,
+A sparse-reward run that stays at 0 success looks the same whatever broke. A few measurements,
 taken on a batch of the level's own replay buffer, tell the usual causes apart:
 
 =====================  ===========================================  =====================================

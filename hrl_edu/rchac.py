@@ -140,8 +140,8 @@ class HACRegConfig:
     """Training episodes in the success rate that sets p_active."""
     low_reward: str = "sparse"
     """Level 0's reward for its latent target z*: ``sparse`` (HAC's hit test: 0 when every
-    |phi_bar(s') - z*|_k < threshold, else -1) or ``dense`` (HESS: -dense_scale ||phi(s') - z*||_2 in raw latent
-    units). ``terminated`` is the hit test either way. ``dense`` needs ``recompute_rewards``."""
+    ``|phi_bar(s') - z*|_k < threshold``, else -1) or ``dense`` (HESS: ``-dense_scale ||phi(s') - z*||_2`` in raw
+    latent units). ``terminated`` is the hit test either way. ``dense`` needs ``recompute_rewards``."""
     dense_scale: float = 0.1
     """``dense`` only: the factor of the latent distance (HESS's code: 0.1, on raw latent units)."""
     offsets: str = "box"

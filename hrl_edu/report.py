@@ -381,6 +381,8 @@ def report(
     Returns ``{"groups": {label: [run dirs]}, "rows": report rows, "thresholds": per-run rows,
     "summary": per-group rows, "files": [paths written]}``.
     """
+    if threshold_metric.endswith("success_rate") and not 0.0 <= threshold <= 1.0:
+        raise ValueError(f"threshold must be in [0, 1] ({threshold_metric} is a rate); got {threshold}")
     root = Path(root)
     out = Path(out) if out is not None else root
     out.mkdir(parents=True, exist_ok=True)

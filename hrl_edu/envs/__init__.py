@@ -55,6 +55,42 @@ def env_ids() -> list[str]:
     return [f"hrl_edu/{name}" for name in ENV_SPECS]
 
 
+def env_kwargs(env_id: str) -> list[str] | None:
+    """The keyword arguments ``make(env_id, ...)`` accepts: the env's constructors' and ``gymnasium.make``'s.
+
+    ``None`` when a constructor takes ``**kwargs`` that go nowhere we can see (anything may then be right).
+    """
+    import inspect
+
+    names: list[str] = []
+    creator = gym.spec(env_id).entry_point
+    if isinstance(creator, str):
+        creator = gym.envs.registration.load_env_creator(creator)
+    # Each __init__ up the MRO while it forwards **kwargs to the next one.
+    for cls in inspect.getmro(creator) if inspect.isclass(creator) else (creator,):
+        init = cls.__init__ if inspect.isclass(cls) else cls
+        if init is object.__init__:
+            break
+        params = inspect.signature(init).parameters.values()
+        # only those with a default: the others are filled in by the subclass (e.g. the model's xml file)
+        names += [p.name for p in params if p.name not in names and p.default is not p.empty
+                  and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+        if not any(p.kind is p.VAR_KEYWORD for p in params):
+            break
+    else:
+        return None
+    own = [p for p in inspect.signature(gym.make).parameters if p not in ("id", "kwargs")]
+    return names + [p for p in own if p not in names]
+
+
+def _check_kwargs(env_id: str, kwargs: dict) -> None:
+    allowed = env_kwargs(env_id)
+    unknown = sorted(set(kwargs) - set(allowed)) if allowed is not None else []
+    if unknown:
+        raise ValueError(f"{env_id} has no keyword argument {', '.join(map(repr, unknown))}; "
+                         f"its keyword arguments: {', '.join(allowed)}")
+
+
 def make(env_id: str, adapter: dict | None = None, **kwargs) -> gym.Env:
     """``gymnasium.make`` that accepts ``Name-v0`` or ``hrl_edu/Name-v0`` and names the allowed ids.
 
@@ -76,6 +112,7 @@ def make(env_id: str, adapter: dict | None = None, **kwargs) -> gym.Env:
             f"unknown env id {env_id!r}.{hint} hrl-edu envs: {', '.join(env_ids())}; "
             f"any registered gymnasium id with a dict goal observation also works.{extra}"
         )
+    _check_kwargs(env_id, kwargs)
     if robotics.available() and "gymnasium_robotics" in str(gym.spec(env_id).entry_point):
         robotics.register()  # the Fetch fix, also for an id registered before hrl_edu was imported
         return GoalEnvAdapter(gym.make(env_id, **kwargs), **(adapter or {}))

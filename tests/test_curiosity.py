@@ -29,13 +29,18 @@ def _batch(rng, n=128, obs=4, act=2):
 @given(st.integers(0, 2**31 - 1), st.floats(0.0, 1.0))
 def test_curiosity_reward_within_minus_one_and_zero(seed, eta):
     rng = np.random.default_rng(seed)
-    cur = Curiosity(4, 2, CuriosityConfig(eta=0.0, hidden=(16,), normalisation="minmax"), capacity=200,
+    cur = Curiosity(4, 2, CuriosityConfig(eta=eta, hidden=(16,), normalisation="minmax"), capacity=200,
                     seed=seed % 100)
     for _ in range(4):  # later batches fall outside the frozen min/max: still bounded
         b = _batch(rng)
         b["next_obs"] *= rng.uniform(0.1, 10)
-        r_c, _ = cur.reward(b)
-        assert (r_c >= -1).all() and (r_c <= 0).all()
+        mixed, diag = cur.reward(b)
+        assert -1 <= diag["curiosity_p10"] and diag["curiosity_p90"] <= 0
+        # r = eta r_e + (1 - eta) r_c, r_c = clip((e - lo) / (hi - lo), 0, 1) - 1, written out here
+        err, lo, hi = cur.error(b["obs"], b["action"], b["next_obs"]), cur.minmax.lo, cur.minmax.hi
+        r_c = np.clip((err - lo) / (hi - lo), 0, 1) - 1 if hi > lo else np.full(len(err), -1.0)
+        np.testing.assert_allclose(mixed, eta * b["reward"] + (1 - eta) * r_c, rtol=1e-5, atol=1e-6)
+        assert (mixed >= -1).all() and (mixed <= 0).all()
     assert cur.minmax.frozen
 
 

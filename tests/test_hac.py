@@ -297,23 +297,24 @@ def test_transition_invariants_on_four_rooms():
     env.close()
 
 
-def test_critic_stays_within_minus_H_and_zero():
+def test_each_level_regresses_onto_targets_clipped_to_minus_H_and_zero():
+    """Level i's critic is bounded by its own H_i, and its TD target is clipped to [-H_i, 0]: a batch of rewards
+    far below -H_i (or above 0) gives L_Q = mean (Q - (-H_i))^2 (or mean Q^2), computed here before the step."""
     env = gym.make(FOUR_ROOMS)
     agent = HAC(env, small_config(time_scales=(7, 11), updates_per_episode=5), small_ddpg(), seed=0)
     for _ in range(2):
         agent.run_episode(env, train=True)
     gen = torch.Generator().manual_seed(0)
+    n = 256
     for lvl in agent.levels:
-        c = lvl.learner.critic
-        n = 4096
-        for scale in (1.0, 100.0):
-            obs = torch.randn(n, agent.obs_dim, generator=gen) * scale
-            act = torch.randn(n, lvl.act_dim, generator=gen) * scale
-            goal = torch.randn(n, lvl.goal_dim, generator=gen) * scale
+        assert lvl.learner.config.q_bound == lvl.H and lvl.learner.critic.q_bound == lvl.H
+        for reward, clipped in ((-10.0 * lvl.H, -lvl.H), (5.0, 0.0)):
+            b = {"obs": torch.randn(n, agent.obs_dim, generator=gen), "goal": torch.randn(n, lvl.goal_dim, generator=gen),
+                 "action": torch.rand(n, lvl.act_dim, generator=gen) * 2 - 1, "reward": torch.full((n,), reward),
+                 "next_obs": torch.randn(n, agent.obs_dim, generator=gen), "terminated": torch.zeros(n)}
             with torch.no_grad():
-                q = c(obs, act, goal)
-            assert q.min().item() >= -lvl.H and q.max().item() <= 0.0
-        assert lvl.learner.config.q_bound == lvl.H and lvl.learner.config.clip_target
+                want = ((lvl.learner.critic(b["obs"], b["action"], b["goal"]) - clipped) ** 2).mean().item()
+            assert lvl.learner.update(b)["critic_loss"] == pytest.approx(want, rel=1e-5), (lvl.index, reward)
     env.close()
 
 
@@ -326,8 +327,8 @@ def test_one_two_three_levels_run_an_episode(levels):
     stats = agent.run_episode(env, train=True, seed=0)
     assert 1 <= stats["steps"] <= 500
     assert "l0_critic_loss" in stats and f"l{levels - 1}_critic_loss" in stats
-    for j in range(1, levels):
-        assert 0.0 <= stats[f"l{j}_subgoal_success"] <= 1.0
+    # its value is checked against an independent count of the attempts in tests/test_trace.py
+    assert all(f"l{j}_subgoal_success" in stats for j in range(1, levels))
     calls = []
     greedy = agent.run_episode(env, train=False, seed=0, on_step=calls.append)
     assert len(calls) == greedy["steps"] + 1  # before each primitive action, and once at the end

@@ -44,9 +44,21 @@ def test_the_second_round_uses_the_early_lambda_before_the_switch():
     assert _two_rounds(stable_switch=10)["stable_weight"] == pytest.approx(0.1)
 
 
-def test_stable_coeff_zero_switches_the_term_off():
-    out = _two_rounds(stable_coeff=0.0)
-    assert out["stability_loss"] == [] and out["stable_weight"] == 0.0 and out["drift"] >= 0.0
+def test_stable_coeff_zero_switches_the_term_off_and_drift_is_how_far_phi_moved():
+    rng = np.random.default_rng(0)
+    states = rng.normal(size=(60, 3)).astype(np.float32)
+    eps = np.repeat(np.arange(3), 20)
+    rep = reg.Representation(3, reg.RegularisationConfig(c=5, steps_per_update=5, batch_size=8, stable_coeff=0.0), seed=0)
+    rep.update(states, eps, episode=10)
+    with torch.no_grad():
+        z_before = rep.phi(torch.as_tensor(states)).numpy()
+    out = rep.update(states, eps, episode=20)
+    assert out["stability_loss"] == [] and out["stable_weight"] == 0.0
+    with torch.no_grad():
+        z_after = rep.phi(torch.as_tensor(states)).numpy()
+    # drift: the mean Euclidean distance each state's latent moved over the round
+    assert out["drift"] == pytest.approx(np.sqrt(((z_after - z_before) ** 2).sum(-1)).mean(), rel=1e-5)
+    assert out["drift"] > 0
 
 
 def test_stability_term_averages_over_latent_dimensions():

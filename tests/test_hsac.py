@@ -44,7 +44,11 @@ def test_meta_probabilities_are_a_distribution(env):
     for seed in range(5):
         obs, _ = env.reset(seed=seed)
         p = a.option_probabilities(obs)
-        assert p.shape == (2,) and np.all(p >= 0) and math.isclose(p.sum(), 1.0, rel_tol=1e-6)
+        with torch.no_grad():
+            logits = a.meta.policy(torch.as_tensor(a.meta_obs(obs))[None])[0].numpy().astype(np.float64)
+        want = np.exp(logits - logits.max()) / np.exp(logits - logits.max()).sum()  # softmax, written out here
+        np.testing.assert_allclose(p, want, rtol=1e-5)
+        assert p.shape == (2,) and math.isclose(p.sum(), 1.0, rel_tol=1e-6)
 
 
 def _meta_batch(a, n=64, seed=0):

@@ -137,7 +137,13 @@ def test_ddpg_without_target_networks_bootstraps_from_online_nets_and_learns():
     batch = make_batch(128)
     losses = [learner.update(batch)["critic_loss"] for _ in range(60)]
     assert np.mean(losses[-5:]) < 0.8 * np.mean(losses[:5]), losses
-    assert learner.update(batch)["q_mean"] <= 0.0  # bounded critic
+    # y = clip(r + gamma (1 - d) Q(s', pi(s')), -5, 0) from the online nets, written out here (no target copy)
+    b = {k: torch.as_tensor(v) for k, v in batch.items()}
+    with torch.no_grad():
+        q_next = learner.critic(b["next_obs"], learner.actor(b["next_obs"], b["goal"]), b["goal"])
+        y = (b["reward"] + 0.98 * (1 - b["terminated"]) * q_next).clamp(-5.0, 0.0)
+        want = ((learner.critic(b["obs"], b["action"], b["goal"]) - y) ** 2).mean().item()
+    assert learner.update(batch)["critic_loss"] == pytest.approx(want, rel=1e-5)
 
 
 def test_ddpg_actor_step_does_not_touch_the_critic():

@@ -279,7 +279,7 @@ def test_stepped_reward_on_both_sides_of_the_threshold(name):
 def test_active_choice_takes_the_least_novel_and_least_potential_candidate_each_in_its_role(monkeypatch):
     """score = novelty + w * potential (HESS), lowest wins. Two candidates, A = (10, 0) and B = (0, 10), each best
     on one term: with w = 10 the potential decides; with w = 0.01 the novelty does."""
-    from tests.test_rchac import _agent
+    from test_rchac import _agent
 
     agent, env = _agent()
     env.close()

@@ -113,9 +113,13 @@ def test_novelty_and_potential_grow_and_active_choices_happen():
         total += agent.run_episode(env, train=True, seed=ep)["steps"]
     assert sum(agent.novelty.counts.values()) == total  # every visited state counted once
     assert agent.potential.total  # top-level attempts recorded how close they got
-    assert 0.0 < agent.p_active() <= 1.0
+    # HESS: p = e^(1 - x) / (e^(1 - x) + e^x), x = 10 * the recent success rate
+    x = 10 * np.mean(agent._recent) if agent._recent else 0.0
+    assert agent.p_active() == pytest.approx(np.exp(1 - x) / (np.exp(1 - x) + np.exp(x)))
     chosen = agent._active_choice()
-    assert chosen is None or chosen.shape == (2,)
+    # the default radius keeps a chosen and pushed point inside the top level's action box
+    assert chosen is not None and chosen.shape == (2,)
+    assert np.all(np.abs(chosen) <= agent.hr.subgoal_bound + 1e-6), chosen
 
 
 def test_checkpoint_round_trip_and_plain_hac_refused(tmp_path):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -27,7 +28,10 @@ def test_trace_replays_run_episode():
         assert all(a["steps"] <= run.agent.levels[0].H for a in got["attempts"])
     env.close()
     s = trace.summarise([got])
-    assert s["episodes"] == 1 and 0 <= s["hit_rate"] <= 1 and s["subgoal_distance"] >= 0
+    assert s["episodes"] == 1 and s["attempts"] == len(got["attempts"])
+    assert s["hit_rate"] == pytest.approx(want["l1_subgoal_success"])  # the agent's own count of its hits
+    dist = [math.dist(a["subgoal"], a["start"]) for a in got["attempts"]]
+    assert s["subgoal_distance"] == pytest.approx(sum(dist) / len(dist))
 
 
 def test_trace_refuses_other_depths():

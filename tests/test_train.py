@@ -74,8 +74,9 @@ def test_load_run_from_directory_alone_is_the_trained_agent(tmp_path):
     fresh = train._algo("sac-her").build(env, run.sections, run.train_cfg.seed)
     obs, _ = env.reset(seed=0)
     assert not np.array_equal(run.agent.act(obs), fresh.act(obs))
-    res = train.evaluate_run(out, episodes=2)
-    assert 0.0 <= res["eval_success_rate"] <= 1.0
+    # evaluate_run plays the same greedy episodes from the directory alone
+    res = train.evaluate_run(out, episodes=run.train_cfg.eval_episodes, seed=run.train_cfg.eval_seed)
+    assert (res["eval_return"], res["eval_success_rate"]) == (last["eval_return"], last["eval_success_rate"])
 
 
 def test_cli_eval_writes_a_video_of_the_greedy_episode(tmp_path):

@@ -19,10 +19,19 @@ import numpy as np
 
 def _attempt(fn, *args):
     try:
-        return True, fn(*args)
+        got = fn(*args)
     except NotImplementedError:
         print(f"{fn.__name__}: not solved yet (it raises NotImplementedError). Replace the stub and run again.")
         return False, None
+    _returned(fn, got)
+    return True, got
+
+
+def _returned(fn, got) -> None:
+    """A function that returns None usually lacks its ``return``: say so, rather than report a shape or a value."""
+    if got is None:
+        raise AssertionError(f"{getattr(fn, '__name__', 'your function')}: your function returned None "
+                             "(is its last line a `return ...`?)")
 
 
 def _not_solved(name: str) -> bool:
@@ -70,10 +79,19 @@ def check_td_target(fn) -> bool:
     got = np.asarray(got, dtype=np.float64).reshape(-1)
     assert got.shape == want.shape, f"expected shape {want.shape}; got {got.shape}"
     bad = np.flatnonzero(~np.isclose(got, want, atol=1e-5))
-    assert not len(bad), (
-        f"wrong at rows {bad.tolist()}: e.g. r={r[bad[0]]}, terminated={d[bad[0]]}, q_next={q[bad[0]]:.3f} "
-        f"gives {want[bad[0]]:.3f}, you returned {got[bad[0]]:.3f} (no bootstrap after a terminal state)"
-    )
+    if len(bad):
+        mistakes = {  # the usual slips, each named when the answer matches it everywhere
+            "a sign error: the bootstrap is added, r + gamma (1 - d) Q'": r - 0.98 * (1 - d) * q,
+            "bootstrapping after a terminal state: multiply gamma Q' by (1 - terminated)": r + 0.98 * q,
+            "the terminal mask inverted: (1 - terminated), not terminated": r + 0.98 * d * q,
+            "the discount left out: gamma multiplies Q'": r + (1 - d) * q,
+            "the reward left out": 0.98 * (1 - d) * q,
+        }
+        hint = next((k for k, v in mistakes.items() if np.allclose(got, v, atol=1e-5)),
+                    "y = r + gamma (1 - terminated) Q(s', a')")
+        k = bad[0]
+        raise AssertionError(f"wrong at rows {bad.tolist()}: e.g. r={r[k]}, terminated={d[k]}, q_next={q[k]:.3f} "
+                             f"gives {want[k]:.3f}, you returned {got[k]:.3f} ({hint})")
     print("correct: r + gamma * (1 - terminated) * Q(s', a')")
     return True
 
@@ -135,6 +153,7 @@ def check_sparse_reward(fn) -> bool:
         got = fn(achieved, desired, thr)
     except NotImplementedError:
         return _not_solved(getattr(fn, "__name__", "your function"))
+    _returned(fn, got)
     got = np.asarray(got, dtype=np.float64)
     assert got.shape == want.shape, f"one reward per row: expected shape {want.shape}, got {got.shape} (reduce over the last axis only)"
     bad = np.flatnonzero(got != want)
@@ -172,6 +191,7 @@ def check_sac_target(fn) -> bool:
         got = fn(r, d, q1, q2, logp, alpha, gamma)
     except NotImplementedError:
         return _not_solved(getattr(fn, "__name__", "your function"))
+    _returned(fn, got)
     got = np.asarray(got, dtype=np.float64).reshape(-1)
     want = r + gamma * (1 - d) * (np.minimum(q1, q2) - alpha * logp)
     assert got.shape == want.shape, f"expected shape {want.shape}; got {got.shape}"
@@ -207,6 +227,7 @@ def check_future_strategy(fn) -> bool:
         got = fn(idx, ep_start, ep_len, capacity, np.random.default_rng(0))
     except NotImplementedError:
         return _not_solved(getattr(fn, "__name__", "your function"))
+    _returned(fn, got)
     got = np.asarray(got).reshape(-1)
     assert got.shape == idx.shape, f"one goal slot per index: expected shape {idx.shape}, got {got.shape}"
     assert np.issubdtype(got.dtype, np.integer), f"slots are integers; got dtype {got.dtype}"
@@ -269,6 +290,7 @@ def check_bounded_critic(fn) -> bool:
         got = fn(x, 10, -0.067)
     except NotImplementedError:
         return _not_solved(getattr(fn, "__name__", "your function"))
+    _returned(fn, got)
     got = np.asarray(got, dtype=np.float64)
     for H, q0 in ((10, -0.067), (25, -0.067), (3, -1.0)):
         off = nets.bounded_q_offset(H, q0)
@@ -295,6 +317,7 @@ def check_hindsight_action(fn) -> bool:
             got = fn(level, np.array(a), reached, np.array(ach))
         except NotImplementedError:
             return _not_solved(getattr(fn, "__name__", "your function"))
+        _returned(fn, got)
         want = hac.hindsight_action(level, a, reached, ach)
         assert np.allclose(np.asarray(got, dtype=np.float64), want), (
             f"level {level}, action {a}, reached={reached}, achieved {ach}: expected {want.tolist()}, got {np.asarray(got).tolist()} "
@@ -322,6 +345,7 @@ def check_sim_seconds(fn) -> bool:
         except NotImplementedError:
             env.close()
             return _not_solved(getattr(fn, "__name__", "your function"))
+        _returned(fn, got)
         u = env.unwrapped
         t0 = float(u.data.time)
         env.step(env.action_space.sample())
@@ -348,6 +372,7 @@ def check_normalise(fn) -> bool:
         got = fn(err, 0.1, 0.5)
     except NotImplementedError:
         return _not_solved(getattr(fn, "__name__", "your function"))
+    _returned(fn, got)
     cases = [((err, 0.1, 0.5), "inside the range and beyond it"), ((err, 0.2, 0.2), "a zero span"),
              ((err, 0.5, 0.1), "hi < lo")]
     for args, what in cases:
@@ -375,6 +400,7 @@ def check_frozen_minmax(fn) -> bool:
             got = fn([b.copy() for b in batches], freeze)
         except NotImplementedError:
             return _not_solved(getattr(fn, "__name__", "your function"))
+        _returned(fn, got)
         ref = curiosity.RunningMinMax(freeze_after=freeze)
         for b in batches:
             ref.update(b)
@@ -404,13 +430,20 @@ def check_slowness(fn) -> bool:
         got = fn(z_t, z_next, z_far, 1.0)
     except NotImplementedError:
         return _not_solved(getattr(fn, "__name__", "your function"))
+    _returned(fn, got)
     want = reg.slowness_loss(z_t, z_next, z_far, 1.0)
     got = torch.as_tensor(got, dtype=want.dtype)
     assert got.shape == want.shape, f"one loss per sample: expected shape {tuple(want.shape)}, got {tuple(got.shape)}"
     if not torch.allclose(got, want, atol=1e-5):
-        far_ok = ((z_t - z_far) ** 2).mean(-1) >= 1.0
-        hint = ("beyond the margin the far term must be 0 (clamp at 0)" if not torch.allclose(got[far_ok], want[far_ok], atol=1e-5)
-                else "average the squared differences over the latent dimensions (mean, not sum; squared, not the norm)")
+        near, far = ((z_t - z_next) ** 2), ((z_t - z_far) ** 2)
+        slips = {  # the usual ones, named when the answer matches one
+            "the squared differences summed over the latent dimensions: average them (mean, not sum)":
+                near.sum(-1) + torch.clamp(1.0 - far.sum(-1), min=0.0),
+            "the far term not clamped: beyond the margin it must be 0 (clamp at 0)": near.mean(-1) + 1.0 - far.mean(-1),
+            "the norm instead of the squared distance": (z_t - z_next).norm(dim=-1) + torch.clamp(1.0 - (z_t - z_far).norm(dim=-1), min=0.0),
+        }
+        hint = next((k for k, v in slips.items() if torch.allclose(got, v.to(got.dtype), atol=1e-5)),
+                    "near term mean_k (z_t - z_next)^2, far term max(0, margin - mean_k (z_t - z_far)^2)")
         raise AssertionError(f"differs from the library by up to {float((got - want).abs().max()):.3f}: {hint}")
     print("correct: near pairs pulled in, far pairs pushed to at least the margin")
     return True
@@ -422,9 +455,11 @@ def check_anchors(fn) -> bool:
 
     losses = np.random.default_rng(1).uniform(0, 2, 50).round(1)     # with ties
     try:
-        got = {int(i) for i in fn(losses, 0.3)}
+        got = fn(losses, 0.3)
     except NotImplementedError:
         return _not_solved(getattr(fn, "__name__", "your function"))
+    _returned(fn, got)
+    got = {int(i) for i in got}
     want = {int(i) for i in reg.select_stable(losses, 0.3, "paper")}
     assert len(got) == len(want), f"expected {len(want)} anchored states (int(k * N)), got {len(got)}"
     assert got == want, f"should be the {len(want)} lowest losses; extra {sorted(got - want)}, missing {sorted(want - got)}"
@@ -452,6 +487,7 @@ def check_auc(fn, results_dir=None) -> bool:
             got = fn(succ.copy())
         except NotImplementedError:
             return _not_solved(getattr(fn, "__name__", "your function"))
+        _returned(fn, got)
         want = float(r["auc"])
         assert abs(float(got) - want) < 1e-9, (
             f"{r['run']}: its {len(succ)} evaluations {np.round(succ, 2).tolist()} have AUC {want:.4f} in results.csv; "
@@ -476,6 +512,7 @@ def check_curriculum_probs(fn) -> bool:
             got = fn(D.copy(), tau)
         except NotImplementedError:
             return _not_solved(getattr(fn, "__name__", "your function"))
+        _returned(fn, got)
         got = np.asarray(got, dtype=np.float64)
         want = curriculum.softmax(-D, tau)
         assert got.shape == want.shape, f"one probability per sub-goal: expected shape {want.shape}, got {got.shape}"
@@ -500,6 +537,7 @@ def check_ng_shaping(fn) -> bool:
         got = fn(Phi[:-1], Phi[1:], 0.95, d)
     except NotImplementedError:
         return _not_solved(getattr(fn, "__name__", "your function"))
+    _returned(fn, got)
     got = np.asarray(got, dtype=np.float64)
     want = shaping.ng_shaping(Phi[:-1], Phi[1:], 0.95, d)
     assert got.shape == want.shape, f"one term per transition: expected shape {want.shape}, got {got.shape}"
@@ -539,13 +577,16 @@ def check_measurement(key: str, measure, predict) -> bool:
         raise ValueError(f"unknown measurement {key!r}; known: {', '.join(sorted(EXPECTED))}")
     lo, hi, what, how = EXPECTED[key]
     try:
-        prediction = float(predict())
+        prediction = predict()
     except NotImplementedError:
         return _not_solved(f"{getattr(predict, '__name__', 'your prediction')} (write your prediction first)")
+    _returned(predict, prediction)
     try:
-        value = float(measure())
+        value = measure()
     except NotImplementedError:
         return _not_solved(getattr(measure, "__name__", "your measurement"))
+    _returned(measure, value)
+    prediction, value = float(prediction), float(value)
     assert lo <= value <= hi, (f"{what}: you measured {value:.3f}, outside [{lo}, {hi}] ({how}); check the measuring "
                                "code (number of episodes, what counts as a hit)")
     verdict = "close to it" if abs(prediction - value) <= 0.1 else "off: why?"
@@ -573,21 +614,92 @@ def check_saturation(fn) -> bool:
     return True
 
 
+def _t_cdf(x: float, df: float, n: int = 4000) -> float:
+    """Student's t CDF: 1/2 plus the density's integral from 0 to x (Simpson's rule). The checker's own, so that it
+    does not grade against the library's :func:`hrl_edu.report.t_quantile` it lets students use."""
+    import math
+
+    ax = abs(x)
+    if ax == 0:
+        return 0.5
+    grid = np.linspace(0.0, ax, n + 1)
+    c = math.exp(math.lgamma((df + 1) / 2) - math.lgamma(df / 2)) / math.sqrt(df * math.pi)
+    pdf = c * (1 + grid**2 / df) ** (-(df + 1) / 2)
+    area = (ax / n / 3) * (pdf[0] + pdf[-1] + 4 * pdf[1:-1:2].sum() + 2 * pdf[2:-1:2].sum())
+    return 0.5 + math.copysign(area, x)
+
+
+def _t_ppf(p: float, df: float) -> float:
+    lo, hi = 0.0, 100.0
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if _t_cdf(mid, df) < p else (lo, mid)
+    return (lo + hi) / 2
+
+
+def _welch_verdict(a, b, level=0.95, ddof=1, df_rule="welch", z=False) -> str:
+    """The verdict from Welch's interval, or from one of the usual slips (``level``, ``ddof``, pooled df, z)."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    va, vb = a.var(ddof=ddof) / len(a), b.var(ddof=ddof) / len(b)
+    df = (va + vb) ** 2 / (va**2 / (len(a) - 1) + vb**2 / (len(b) - 1)) if df_rule == "welch" else len(a) + len(b) - 2
+    q = 1.959963984540054 if z else _t_ppf(1 - (1 - level) / 2, df)
+    d, half = a.mean() - b.mean(), q * np.sqrt(va + vb)
+    return "better" if d - half > 0 else "worse" if d + half < 0 else "inconclusive"
+
+
+#: check_verdict's slips: (what the message says, the arguments of _welch_verdict that make it)
+_VERDICT_SLIPS = [
+    ("a normal quantile (z = 1.96) instead of Student's t: with few seeds t_0.975(df) is larger", {"z": True}),
+    ("pooled degrees of freedom (n_a + n_b - 2) instead of Welch-Satterthwaite's", {"df_rule": "pooled"}),
+    ("a 90% interval (t_0.95) instead of a 95% one (t_0.975)", {"level": 0.90}),
+    ("variances with ddof=0 (divide by n) instead of ddof=1 (divide by n - 1)", {"ddof": 0}),
+]
+
+
 def check_verdict(fn) -> bool:
-    """Exercise 09: ``fn(a, b)`` = "better" / "worse" / "inconclusive" from Welch's 95% interval of mean(a) - mean(b)."""
+    """Exercise 09: ``fn(a, b)`` = "better" / "worse" / "inconclusive" from Welch's 95% interval of mean(a) - mean(b).
+
+    Graded against the checker's own Welch interval (its own t quantile), on cases where each usual slip (z = 1.96,
+    pooled degrees of freedom, a 90% interval, ddof=0) changes some verdict, so the message can name it. Calling
+    :func:`hrl_edu.report.welch_diff_ci` (the answer) is refused."""
     from hrl_edu import report
 
     rng = np.random.default_rng(90)
     cases = [([0.8, 0.9, 1.0, 0.85, 0.95], [0.0, 0.1, 0.05, 0.0, 0.1]), ([0.1, 0.0, 0.05], [0.9, 0.8, 0.95]),
-             ([0.5, 0.9, 0.1], [0.4, 0.6, 0.5]), (list(rng.normal(0.5, 0.2, 5)), list(rng.normal(0.45, 0.2, 5)))]
-    for a, b in cases:
-        ok, got = _attempt(fn, a, b)
-        if not ok:
-            return False
-        want = report.verdict(report.welch_diff_ci(a, b))
-        assert got == want, (f"a={np.round(a, 2).tolist()}, b={np.round(b, 2).tolist()}: expected {want!r}, got {got!r}. "
-                             "Welch: se^2 = var(a)/n_a + var(b)/n_b (ddof=1), Welch-Satterthwaite df, "
-                             "half-width t_0.975(df) * se; 'inconclusive' when the interval contains 0")
+             ([0.5, 0.9, 0.1], [0.4, 0.6, 0.5]), (list(rng.normal(0.5, 0.2, 5)), list(rng.normal(0.45, 0.2, 5))),
+             # each slip below changes at least one of these verdicts, and no two slips change the same ones
+             ([0.28, 0.46, 0.53, 0.45], [0.62, 0.6, 0.63, 0.36, 0.72]), ([0.47, 0.61, 0.67], [0.38, 0.42, 0.35]),
+             ([0.4, 0.14, 0.53, 0.46, 0.54], [0.67, 0.61, 0.51, 0.53]), ([0.42, 0.37, 0.4, 0.46], [0.49, 0.77, 0.81])]
+    called = []
+    original = report.welch_diff_ci
+
+    def spy(*args, **kwargs):
+        called.append("welch_diff_ci")
+        return original(*args, **kwargs)
+
+    report.welch_diff_ci = spy
+    try:
+        got = []
+        for a, b in cases:
+            ok, answer = _attempt(fn, a, b)
+            if not ok:
+                return False
+            got.append(answer)
+    finally:
+        report.welch_diff_ci = original
+    code = getattr(fn, "__code__", None)  # also a call through `from hrl_edu.report import welch_diff_ci`
+    called += ["welch_diff_ci"] if "welch_diff_ci" in (*getattr(code, "co_names", ()), *getattr(code, "co_freevars", ())) else []
+    assert not called, ("your function calls report.welch_diff_ci, which is the answer: compute the interval "
+                        "yourself (means, variances with ddof=1, Welch-Satterthwaite df, report.t_quantile(0.975, df))")
+    want = [_welch_verdict(a, b) for a, b in cases]
+    if got != want:
+        slip = next((what for what, kw in _VERDICT_SLIPS if got == [_welch_verdict(a, b, **kw) for a, b in cases]), None)
+        k = next(i for i, (g, w) in enumerate(zip(got, want, strict=True)) if g != w)
+        a, b = cases[k]
+        raise AssertionError(f"a={np.round(a, 2).tolist()}, b={np.round(b, 2).tolist()}: expected {want[k]!r}, got "
+                             f"{got[k]!r}" + (f": that is {slip}" if slip else
+                             ". Welch: se^2 = var(a)/n_a + var(b)/n_b (ddof=1), Welch-Satterthwaite df, "
+                             "half-width t_0.975(df) * se; 'inconclusive' when the interval contains 0"))
     print("correct: a verdict that says 'inconclusive' whenever Welch's interval spans 0")
     return True
 

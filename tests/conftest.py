@@ -10,6 +10,11 @@ torch.set_num_threads(1)  # small nets: one thread is faster and steadier on 2 s
 
 
 import pytest  # noqa: E402
+from hypothesis import settings  # noqa: E402
+
+# No wall-clock limits in the tests: hypothesis's 200 ms deadline per example fails on a busy machine, not on a bug.
+settings.register_profile("hrl-edu", deadline=None)
+settings.load_profile("hrl-edu")
 
 
 @pytest.fixture(scope="session")

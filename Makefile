@@ -12,7 +12,7 @@ TEST_EXTRAS ?= dev,robotics,ray
 # pytest-xdist workers for `make test` (tests/conftest.py keeps tests that share a fixture on one worker)
 TEST_WORKERS ?= 2
 
-.PHONY: lab test test-fast demo bench strip lint doctor clean assignments grade docs test-browser
+.PHONY: lab test test-fast demo bench strip lint doctor clean assignments grade docs test-browser mutate
 
 $(VENV)/bin/python:
 	$(PYTHON) -m venv $(VENV)
@@ -41,6 +41,12 @@ test-browser: $(STAMP)
 ## test-fast: unit tests only (no notebooks, no slow learning checks)
 test-fast: $(STAMP)
 	HRL_EDU_BUDGET=smoke $(BIN)/python -m pytest -m "not slow" --ignore=tests/test_notebooks.py
+
+## mutate: mutation testing (mutmut) of the maths modules against the fast tests, one process: hours (README,
+## docs/mutation.md). MUTATE_ARGS="--modules shaping her --tests tests/test_x.py" narrows it. Not part of `make test`.
+MUTATE_ARGS ?=
+mutate: $(STAMP)
+	$(BIN)/python tools/mutate.py $(MUTATE_ARGS)
 
 ## assignments: the students' notebooks (answers replaced by stubs, hidden tests removed) and the instructor's,
 ## made from the tutorials by nbgrader, in build/assignments (see docs/instructor_guide.md)

@@ -51,3 +51,21 @@ def pytest_collection_modifyitems(config, items):
         group = _group(item)
         if group:
             item.add_marker(pytest.mark.xdist_group(group))
+
+
+# The notebooks' times (tests/test_notebooks.py records them): a report at the end of the run, never an assert.
+_NOTEBOOK_TIMES: list[tuple[str, float, float]] = []
+
+
+def pytest_runtest_logreport(report):
+    if report.when == "call":
+        _NOTEBOOK_TIMES.extend(v for k, v in report.user_properties if k == "notebook_seconds")
+
+
+def pytest_terminal_summary(terminalreporter):
+    if not _NOTEBOOK_TIMES:
+        return
+    terminalreporter.section("notebook times at the smoke budget (a report, not a test)")
+    for name, took, budget in sorted(_NOTEBOOK_TIMES):
+        note = "" if took <= budget else f"  over its {budget:g} s budget (a loaded machine, or a notebook that grew)"
+        terminalreporter.write_line(f"{name:<40} {took:7.1f} s  (budget {budget:g} s){note}")

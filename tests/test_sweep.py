@@ -111,13 +111,30 @@ def test_run_state(local_sweep, tmp_path):
     assert sweep.run_state(pruned, 400) == ("restart", 200)  # but nothing to continue a longer budget from
 
 
+def _ray_sweep(*args, attempts: int = 3, **kwargs):
+    """run_sweep on a new local Ray. Ray gives its raylet a fixed 30 s to register; on a loaded machine that can pass
+    before it does ("timed out during startup"). Try again, and after ``attempts`` skip, saying why: a Ray that
+    cannot start here says nothing of the sweep's code."""
+    import ray
+
+    for attempt in range(attempts):
+        try:
+            return sweep.run_sweep(*args, **kwargs)
+        except Exception as exc:
+            if "timed out during startup" not in f"{exc} {exc.__cause__} {exc.__context__}":
+                raise
+            ray.shutdown()
+            if attempt == attempts - 1:
+                pytest.skip(f"a local Ray could not start on this machine in {attempts} tries: {exc}")
+
+
 @pytest.mark.slow  # starting a local Ray takes 20-40 s
 def test_ray_backend_gives_the_same_results(local_sweep, tmp_path):
     ray = pytest.importorskip("ray", reason='the ray backend needs `pip install "ray[default]"`')
     out, _, _ = local_sweep
     assert not ray.is_initialized()
     # the sweep starts a local Ray with 2 CPUs (what `--backend ray --workers 2` does) and stops it after
-    manifest = sweep.run_sweep(SPEC, tmp_path / "ray", backend="ray", workers=2, progress=False)
+    manifest = _ray_sweep(SPEC, tmp_path / "ray", backend="ray", workers=2, progress=False)
     assert not ray.is_initialized()
     assert manifest["backend"]["name"] == "ray" and manifest["backend"]["workers"] == 2
     assert sweep.summary(manifest) == {"done": 4, "failed": 2}
@@ -137,7 +154,7 @@ def test_resume_after_kill_loses_and_repeats_nothing(tmp_path):
         start_new_session=True, stdout=log, stderr=log,
     )
     try:  # kill it once the first run is done and the second has a checkpoint to resume from
-        deadline = time.time() + 90
+        deadline = time.time() + 900  # a wait, not a speed check: a loaded machine may take long to get there
         while time.time() < deadline and proc.poll() is None:
             try:
                 first_done = _runs(json.loads((out / "manifest.json").read_text()))[names[0]]["status"] == "done"
@@ -528,5 +545,5 @@ def test_ray_worker_that_dies_is_recorded_and_the_others_finish(dying_env, tmp_p
     pytest.importorskip("ray", reason='the ray backend needs `pip install "ray[default]"`')
     out = tmp_path / "ray_dies"
     # Ray's tasks are separate processes either way; a short run keeps this test quick on a loaded machine
-    manifest = sweep.run_sweep({**dying_env, "steps": 100}, out, backend="ray", workers=2, progress=False)
+    manifest = _ray_sweep({**dying_env, "steps": 100}, out, backend="ray", workers=2, progress=False)
     _check_death_recorded(manifest, out, "Ray task failed", 100)

@@ -42,7 +42,10 @@ def test_chac_curiosity_changes_learning_and_stays_bounded(tmp_path, hac_run):
     rows = _run(tmp_path, "chac", "chac", eta="0.5", **{"curiosity.hidden": "16"})
     last = rows[-1]
     for lvl in (0, 1):
-        assert -1.0 <= last[f"l{lvl}_curiosity_mean"] <= 0.0
+        # a signal, not its bounds (those hold by construction, tests/test_curiosity.py): neither the -1 of "no
+        # span yet" nor one value across the batch
+        assert -1.0 < last[f"l{lvl}_curiosity_mean"] < 0.0
+        assert last[f"l{lvl}_curiosity_p10"] < last[f"l{lvl}_curiosity_p90"]
         assert np.isfinite(last[f"l{lvl}_fw_loss"]) and last[f"l{lvl}_fw_loss"] > 0
     # changes learning: the same seed, the same episodes until the first update; with r = 0.5 r_e + 0.5 r_c the
     # critics learn other values than HAC's, at both levels (eta = 1 gives HAC's exactly, above)

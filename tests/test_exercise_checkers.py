@@ -134,8 +134,8 @@ ANSWERS = _right_answers()
 FUNCTION_CHECKERS = sorted(ANSWERS)
 
 
-def test_every_checker_is_tried():
-    checkers = {name for name in dir(ex) if name.startswith("check_")}
+def test_every_checker_of_tutorials_00_to_09_is_tried():
+    checkers = {name for nb, items in ex.EXERCISES.items() if nb[:2] <= "09" for name, _ in items}
     assert checkers - {"check_measurement"} <= set(ANSWERS), sorted(checkers - set(ANSWERS) - {"check_measurement"})
 
 

@@ -169,3 +169,13 @@ def test_flat_agent_adds_ng_shaping_against_each_rows_goal(monkeypatch):
     assert not np.allclose(seen["reward"], sampled["reward"])  # the term is there
     assert "achieved_goal" not in seen and "next_achieved_goal" not in seen  # the learner gets its usual batch
     env.close()
+
+
+def test_shaped_reward_by_default_bootstraps_and_is_float64():
+    """Killing mutmut's survivors: the default is not terminal, F = gamma Phi(s') - Phi(s), written out here; the
+    reward comes back as float64 whatever it came in as (``none`` included)."""
+    r, phi, phi_next, phi0 = np.float32([-1.0, 0.0]), np.array([-0.5, -0.2]), np.array([-0.25, -0.1]), np.array([-0.9, -0.9])
+    np.testing.assert_allclose(shaped_reward("ng", r, phi, phi_next, phi0, 0.9), r + 0.9 * phi_next - phi)
+    np.testing.assert_allclose(shaped_reward("paper", r, phi, phi_next, phi0, 0.9), r + phi_next - phi0)
+    for form in ("none", "ng", "paper"):
+        assert shaped_reward(form, r, phi, phi_next, phi0, 0.9).dtype == np.float64, form

@@ -179,3 +179,13 @@ def test_shaped_reward_by_default_bootstraps_and_is_float64():
     np.testing.assert_allclose(shaped_reward("paper", r, phi, phi_next, phi0, 0.9), r + phi_next - phi0)
     for form in ("none", "ng", "paper"):
         assert shaped_reward(form, r, phi, phi_next, phi0, 0.9).dtype == np.float64, form
+    d = np.array([1.0, 0.0])  # passed on to the ng term: no Phi(s') after a terminal
+    np.testing.assert_allclose(shaped_reward("ng", r, phi, phi_next, phi0, 0.9, d), r + 0.9 * (1 - d) * phi_next - phi)
+    with pytest.raises(ValueError, match="allowed: " + ", ".join(shaping_forms())):
+        shaped_reward("nope", r, phi, phi_next, phi0, 0.9)
+
+
+def shaping_forms():
+    from hrl_edu.shaping import FORMS
+
+    return FORMS

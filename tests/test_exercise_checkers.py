@@ -193,7 +193,7 @@ def test_check_verdict_rejects_each_slip_and_names_it(kwargs, mistake):
 
 def test_check_verdict_refuses_the_library_interval():
     rejects(ex.check_verdict, lambda a, b: report.verdict(report.welch_diff_ci(a, b)), match="calls report.welch_diff_ci")
-    from hrl_edu.report import welch_diff_ci, verdict
+    from hrl_edu.report import verdict, welch_diff_ci
 
     rejects(ex.check_verdict, lambda a, b: verdict(welch_diff_ci(a, b)), match="calls report.welch_diff_ci")
 

@@ -43,14 +43,30 @@ class TrainConfig:
     """Episodes per evaluation, seeded ``eval_seed + i``: the same goals every time."""
     eval_seed: int = 10_000
     """First seed of the evaluation episodes (kept away from training seeds)."""
-    torch_threads: int = 1
-    """torch intra-op threads. Small MLPs are fastest on one thread; it also keeps runs reproducible."""
+    torch_threads: int | None = None
+    """torch intra-op threads; None = the cores this process is given (:func:`default_torch_threads`: a sweep
+    worker gets 1, a run training alone all its CPUs). The thread count does not change a CPU run's results
+    (``tests/test_ant_speed.py``)."""
 
     def __post_init__(self):
         # zero or negative counts would train nothing, evaluate nothing, or (eval_every) never leave the loop
         for name, what in (("total_steps", "env steps of training"), ("eval_every", "env steps between evaluations"),
                            ("eval_episodes", "episodes per evaluation"), ("torch_threads", "torch threads")):
-            check_positive(name, getattr(self, name), what)
+            if name != "torch_threads" or self.torch_threads is not None:
+                check_positive(name, getattr(self, name), what)
+
+
+def default_torch_threads() -> int:
+    """``OMP_NUM_THREADS`` when set (sweep workers set 1), else the CPUs this process may run on."""
+    import os
+
+    env = os.environ.get("OMP_NUM_THREADS", "")
+    if env.isdigit() and int(env) >= 1:
+        return int(env)
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # macOS, Windows
+        return os.cpu_count() or 1
 
 
 def check_positive(name: str, value, what: str) -> None:

@@ -115,6 +115,10 @@ class DDPGConfig:
     """Run :class:`hrl_edu.fast_update.FastDDPG`: the readable :meth:`DDPG.update`'s operations, in its order,
     without the per-operation overhead around them (module calls, ``requires_grad_`` toggles, the optimiser's
     Python). The same losses and parameters (tested); False runs the readable code line by line."""
+    fast_act: bool = True
+    """:meth:`DDPG.act` computes ``pi(s, g)`` with :meth:`hrl_edu.fast_update.FastDDPG.greedy` (the actor's
+    operations on its cached layers, no module dispatch; on CPU): the same actions bit for bit (tested).
+    False runs the actor module."""
 
     def __post_init__(self):
         self.hidden = tuple(self.hidden)
@@ -201,9 +205,12 @@ class DDPG:
         ``(act_dim,)`` or ``(B, act_dim)``, always within ``[float32(low), float32(high)]``.
         """
         obs, goal, single = obs_goal_arrays(obs, goal, self.obs_dim, self.goal_dim)
-        with torch.no_grad():
-            action = self.actor(torch.from_numpy(obs).to(self.device), torch.from_numpy(goal).to(self.device))
-        action = action.cpu().numpy()
+        if self.config.fast_act and self.device.type == "cpu":
+            action = self._fast_path().greedy(obs, goal)
+        else:
+            with torch.no_grad():
+                action = self.actor(torch.from_numpy(obs).to(self.device), torch.from_numpy(goal).to(self.device))
+            action = action.cpu().numpy()
         if explore:
             cfg = self.config
             noisy = action + self.rng.normal(size=action.shape) * (cfg.noise_std * self.half_range)

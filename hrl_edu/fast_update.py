@@ -266,6 +266,15 @@ class FastDDPG(_Fast):
             self.polyak_c = Polyak(learner.critic_target, learner.critic)
             self.polyak_a = Polyak(learner.actor_target, learner.actor)
 
+    def greedy(self, obs, goal):
+        """``pi(s, g)`` of :class:`hrl_edu.nets.DeterministicActor` for float32 arrays ``(B, obs_dim)``,
+        ``(B, goal_dim)``: its operations in its order on the cached layers (no module dispatch), as numpy."""
+        actor = self.l.actor
+        with torch.no_grad():
+            obs_n, goal_n = normalised(actor.norm, torch.from_numpy(obs), torch.from_numpy(goal))
+            u = mlp_forward(self.actor_layers, torch.cat([obs_n, goal_n], dim=-1))
+            return (torch.tanh(u) * actor.half_range + actor.mid).numpy()
+
     def update(self, b: dict[str, torch.Tensor]) -> dict[str, float]:
         """One update on a batch of tensors (``batch_tensors``' output); the readable ``update``'s stats."""
         lrn, cfg = self.l, self.l.config

@@ -813,12 +813,24 @@ class HAC:
         self._done = bool(terminated or truncated)
 
     def _markers(self) -> list:
-        """(goal-space point, rgba) of each level's current subgoal: the subgoal's first goal_dim coordinates."""
+        """(goal-space point, rgba) of each level's current subgoal.
+
+        The env's ``subgoal_marker(subgoal, state)`` places it when the env has one (the ant draws an
+        x-y subgoal at the torso's height); otherwise the subgoal's first goal_dim coordinates, and a
+        subgoal with fewer coordinates than the goal is not drawn."""
         out = []
+        place = getattr(contract(self._env), "subgoal_marker", None) if self._env is not None else None
         for j in range(1, self.config.levels):
             sub = self._goals[j - 1]
-            if sub is not None and self.sub_dim >= self.goal_dim:
-                out.append((np.array(sub[: self.goal_dim], dtype=np.float64), render.level_rgba(j)))
+            if sub is None:
+                continue
+            if place is not None:
+                point = place(sub, self._state)
+            elif self.sub_dim >= self.goal_dim:
+                point = sub[: self.goal_dim]
+            else:
+                continue
+            out.append((np.array(point, dtype=np.float64), render.level_rgba(j)))
         return out
 
     def _episode_goals_l0(self) -> bool:

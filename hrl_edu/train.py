@@ -29,7 +29,15 @@ import numpy as np
 import torch
 
 from hrl_edu import runs
-from hrl_edu.agent import AlgoSpec, TrainConfig, apply_overrides, check_goal_env, check_positive, make_env  # noqa: F401
+from hrl_edu.agent import (  # noqa: F401
+    AlgoSpec,
+    TrainConfig,
+    apply_overrides,
+    check_goal_env,
+    check_positive,
+    default_torch_threads,
+    make_env,
+)
 from hrl_edu.algorithms import ALGORITHMS, lookup  # noqa: F401
 from hrl_edu.envs.contract import contract
 from hrl_edu.flat import FLAT_SAC, FlatAgent, OffPolicyConfig  # noqa: F401
@@ -143,7 +151,7 @@ def train(
         sections = spec.defaults(env, preset)
         apply_overrides(sections, train_cfg, overrides or {})
 
-    torch.set_num_threads(train_cfg.torch_threads)
+    torch.set_num_threads(train_cfg.torch_threads or default_torch_threads())
     torch.manual_seed(train_cfg.seed)
     eval_env = make_env(train_cfg.env_id, **env_kwargs)
     agent = spec.build(env, sections, train_cfg.seed)

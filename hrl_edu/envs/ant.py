@@ -14,6 +14,11 @@ motors, actions in [-1, 1]^8, each held for 15 physics steps of 0.02 s (RK4), i.
   friction "1 0.5 0.5", contact margin 0.01 (``assets/ant_body.xml``); ``"heavy"`` is the same
   geometry at density 50 (10x the mass), armature 0.5 and default contacts
   (``assets/ant_body_heavy.xml``), the body of hrl-edu's first ant.
+* Physics (``physics=``): ``"hac"`` (default) is HAC's, RK4 at 0.02 s, 15 steps per action.
+  ``"fast"`` keeps the 0.02 s steps and the 15 per action but integrates with MuJoCo's
+  semi-implicit Euler (one model evaluation per step instead of RK4's four). The task's timing is
+  unchanged; trajectories differ (``benchmarks/bench_ant_speed.py`` measures how much, and what
+  it saves).
 * Success: every coordinate within its threshold (not a Euclidean ball).
 
 Tasks (docs/reference.md section 1a):
@@ -77,6 +82,8 @@ __all__ = ["AntReacherEnv", "AntFourRoomsEnv", "room_of", "ROOM_SIGNS", "INITIAL
 
 #: body variants: name -> the body file the arena includes
 BODIES = {"hac": "ant_body.xml", "heavy": "ant_body_heavy.xml"}
+#: physics variants: name -> MuJoCo integrator (the 0.02 s step and 15 steps per action stay)
+PHYSICS = {"hac": "mjINT_RK4", "fast": "mjINT_EULER"}
 #: subgoal variants: name -> indices into [x, y, z, vx, vy]
 SUBGOALS = {"xyz_v": (0, 1, 2, 3, 4), "xyz": (0, 1, 2), "xy": (0, 1)}
 
@@ -89,15 +96,20 @@ class _AntEnv(MujocoGoalEnv):
 
     def __init__(
         self, xml_file, goal_low, goal_high, goal_threshold, subgoal_xy, subgoal_threshold,
-        body: str = "hac", subgoal: str = "xyz_v", **kwargs
+        body: str = "hac", subgoal: str = "xyz_v", physics: str = "hac", **kwargs
     ):
         if body not in BODIES:
             raise ValueError(f"body={body!r} unknown; allowed: {', '.join(map(repr, BODIES))}")
         if subgoal not in SUBGOALS:
             raise ValueError(f"subgoal={subgoal!r} unknown; allowed: {', '.join(map(repr, SUBGOALS))}")
-        self.body, self.subgoal = body, subgoal
+        if physics not in PHYSICS:
+            raise ValueError(f"physics={physics!r} unknown; allowed: {', '.join(map(repr, PHYSICS))}")
+        self.body, self.subgoal, self.physics = body, subgoal, physics
         kwargs.setdefault("camera", "top")
         super().__init__(xml_file, **kwargs)
+        import mujoco
+
+        self.model.opt.integrator = getattr(mujoco.mjtIntegrator, PHYSICS[physics])
         if (self.model.nq, self.model.nv, self.model.nu) != (self.nq, self.nv, 8):
             raise RuntimeError(
                 f"{xml_file}: expected nq=15, nv=14, nu=8; got {self.model.nq}, {self.model.nv}, {self.model.nu}"
@@ -162,6 +174,18 @@ class _AntEnv(MujocoGoalEnv):
     def goal_to_xyz(self, goal):
         """An end goal or a subgoal is drawn at its (x, y, z): the first three coordinates."""
         return np.asarray(goal, dtype=np.float64)[:3].copy()
+
+    def subgoal_marker(self, subgoal, state) -> np.ndarray:
+        """The goal-space point ``[x, y, z]`` where a subgoal is drawn when the ant is in ``state``.
+
+        A subgoal with a z (``"xyz"``, ``"xyz_v"``) is drawn at its own height; an ``"xy"`` subgoal
+        has none, so it is drawn at the torso's current height ``state[2]`` (level with the ant in
+        every camera)."""
+        sub = np.asarray(subgoal, dtype=np.float64)
+        if sub.shape[-1] >= 3:
+            return sub[..., :3].copy()
+        z = np.asarray(state, dtype=np.float64)[..., 2:3]
+        return np.concatenate([sub[..., :2], np.broadcast_to(z, sub.shape[:-1] + (1,))], axis=-1)
 
     def _goal_z(self) -> float:
         return float(self.np_random.uniform(*GOAL_Z))

@@ -18,6 +18,8 @@ Hierarchies need a little more:
   proposes subgoals in, and when a subgoal counts as reached;
 * ``project_to_subgoal(state)``: the state written in subgoal coordinates (vectorised);
 * ``goal_to_xyz(goal)``: where to draw a goal or subgoal marker in the scene.
+* optional ``subgoal_marker(subgoal, state)``: the goal-space point where a subgoal is drawn, for a
+  subgoal space that is not the goal space's first coordinates (the ant's x-y subgoals).
 
 ``terminated`` (the task ended) and ``truncated`` (the time limit; added by gymnasium's
 ``TimeLimit`` wrapper) are never mixed: by default a goal env does *not* terminate on

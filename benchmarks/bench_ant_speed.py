@@ -14,7 +14,7 @@ what is learned and are switches, default off. Also printed: what 2 torch thread
 under the same random torques, against HAC's RK4 and against RK4 at half the step (an estimate of RK4's own
 integration error).
 
-    python benchmarks/bench_ant_speed.py                 # 5 repeats; about 40 minutes at load 13-19 on 2 cores
+    python benchmarks/bench_ant_speed.py                 # 5 repeats: an hour or more when 2 cores carry load 20
     python benchmarks/bench_ant_speed.py --quick         # smoke check
 """
 
@@ -46,7 +46,6 @@ ARMS = {
     "today (fast_act=false, physics=hac)": ({}, {"ddpg.fast_act": "false"}, True),
     "+ fast_act (the new default)": ({}, {}, True),
     "+ physics=fast (Euler)": ({"physics": "fast"}, {}, False),
-    "+ batch_size=512": ({"physics": "fast"}, {"batch_size": "512"}, False),
     "+ batch_size=256": ({"physics": "fast"}, {"batch_size": "256"}, False),
 }
 
@@ -84,7 +83,7 @@ def build(env_kwargs: dict, overrides: dict, seed: int = 0):
     return {"env": env, "agent": agent, "timers": timers}
 
 
-def speed_section(repeats: int) -> dict:
+def speed_section(repeats: int, save=None) -> dict:
     torch.set_num_threads(1)
     arms = {}
     for name, (kw, over, _same) in ARMS.items():
@@ -108,8 +107,10 @@ def speed_section(repeats: int) -> dict:
             parts[n]["total"] += took
             for k, t in a["timers"].items():
                 parts[n][k] += t.s - before[k]
-        print(f"repeat {r + 1}/{repeats}: " + ", ".join(f"{rows[n][-1]:.0f}" for n in names) + " env steps/s",
-              flush=True)
+        print(f"repeat {r + 1}/{repeats}, env steps/s: " + ", ".join(f"{rows[n][-1]:.2f}" for n in names)
+              + "; x today: " + ", ".join(f"{rows[n][-1] / rows[names[0]][-1]:.2f}" for n in names[1:]), flush=True)
+        if save is not None:
+            save({"speed_partial": {"repeats_done": r + 1, "steps_per_s": rows}})
     base = np.array(rows[names[0]])
     out = {}
     print(f"\n{'arm':<40}{'same results':>13}{'env steps/s (median)':>22}{'x today, median [min, max]':>30}")
@@ -228,21 +229,25 @@ def main(argv=None) -> int:
     print(f"commit {train.git_commit()}, {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, "
           f"load average {load0[0]:.1f}, {_cores()} cores", flush=True)
     result = {}
-    if "speed" not in skip:
-        result["speed"] = speed_section(2 if args.quick else args.repeats)
-    if "threads" not in skip:
-        result["threads"] = threads_section(2 if args.quick else args.thread_rounds)
-    if "dynamics" not in skip:
-        result["dynamics"] = dynamics_section(4, 30) if args.quick else dynamics_section(20, 300)
-    print(f"load average at the end {os.getloadavg()[0]:.1f}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"ant_speed_{time.strftime('%Y%m%d-%H%M%S')}.json"
-    path.write_text(json.dumps({
-        "command": "python benchmarks/bench_ant_speed.py " + " ".join(argv if argv is not None else sys.argv[1:]),
-        "commit": train.git_commit(), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
-        "load_before": load0, "load_after": os.getloadavg(), "cores": _cores(), "mujoco": mujoco.__version__,
-        "torch": torch.__version__, **result}, indent=2, default=str))
+
+    def save(extra=None):
+        path.write_text(json.dumps({
+            "command": "python benchmarks/bench_ant_speed.py " + " ".join(argv if argv is not None else sys.argv[1:]),
+            "commit": train.git_commit(), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+            "load_before": load0, "load_after": os.getloadavg(), "cores": _cores(), "mujoco": mujoco.__version__,
+            "torch": torch.__version__, **result, **(extra or {})}, indent=2, default=str))
+
+    if "speed" not in skip:
+        result["speed"] = speed_section(2 if args.quick else args.repeats, save)
+    if "threads" not in skip:
+        result["threads"] = threads_section(2 if args.quick else args.thread_rounds)
+    if "dynamics" not in skip:
+        result["dynamics"] = dynamics_section(4, 30) if args.quick else dynamics_section(10, 200)
+    print(f"load average at the end {os.getloadavg()[0]:.1f}")
+    save()
     print(f"wrote {path}")
     return 0
 

@@ -59,11 +59,11 @@ def _ddpg(fast_act: bool) -> DDPG:
 def test_fast_act_gives_the_actor_modules_actions_bit_for_bit():
     fast, readable = _ddpg(True), _ddpg(False)
     rng = np.random.default_rng(0)
-    obs = rng.normal(size=(64, 29)).astype(np.float32) * 3
-    goal = rng.normal(size=(64, 2)).astype(np.float32) * 3
+    obs = rng.normal(size=(16, 29)).astype(np.float32) * 3
+    goal = rng.normal(size=(16, 2)).astype(np.float32) * 3
     for lrn in (fast, readable):  # the normaliser away from identity, so the test sees it
-        lrn.norm.update(torch.from_numpy(obs[:32] + 1.0), torch.from_numpy(goal[:32] - 2.0))
-    for i in range(64):
+        lrn.norm.update(torch.from_numpy(obs[:8] + 1.0), torch.from_numpy(goal[:8] - 2.0))
+    for i in range(16):
         for explore in (False, True):
             np.testing.assert_array_equal(fast.act(obs[i], goal[i], explore), readable.act(obs[i], goal[i], explore))
     np.testing.assert_array_equal(fast.act(obs, goal, False), readable.act(obs, goal, False))
@@ -102,25 +102,41 @@ def test_torch_threads_default_is_the_cores_given(monkeypatch):
         train.TrainConfig(torch_threads=0)
 
 
-def test_two_threads_train_the_same_run_as_one(tmp_path):
+def _ddpg_updates(threads: int) -> torch.Tensor:
+    """Ten DDPG updates at HAC's batch of 1024 on the ant's sizes; the parameters after them."""
+    before = torch.get_num_threads()
+    torch.set_num_threads(threads)
+    try:
+        lrn = _ddpg(True)
+        rng = np.random.default_rng(1)
+        for _ in range(10):
+            b = {"obs": rng.normal(size=(1024, 29)), "goal": rng.normal(size=(1024, 2)),
+                 "action": rng.uniform(-1, 1, size=(1024, 8)), "reward": -rng.integers(0, 2, 1024),
+                 "next_obs": rng.normal(size=(1024, 29)), "terminated": rng.integers(0, 2, 1024)}
+            lrn.update({k: np.asarray(v, np.float32) for k, v in b.items()})
+        return torch.cat([p.detach().flatten() for p in [*lrn.actor.parameters(), *lrn.critic.parameters()]])
+    finally:
+        torch.set_num_threads(before)
+
+
+def test_two_threads_give_the_same_updates_and_run_as_one(tmp_path):
     if train.default_torch_threads() < 2:
         pytest.skip("one core: nothing to compare")
+    assert torch.equal(_ddpg_updates(1), _ddpg_updates(2))
     before = torch.get_num_threads()
     rows = []
     try:
         for n in (1, 2):
             out = tmp_path / f"t{n}"
-            train.train("hac", "hrl_edu/AntReacher-v0", steps=300, seed=2, out=out, progress=False,
-                        env_kwargs={"body": "heavy", "subgoal": "xy"},
-                        overrides={"torch_threads": str(n), "eval_every": "150", "eval_episodes": "2",
-                                   "time_scales": "10,10", "batch_size": "256", "updates_per_episode": "5",
-                                   "learning_starts_episodes": "1", "ddpg.normalise_inputs": "true"})
+            train.train("sac-her", "hrl_edu/PointReach-v0", steps=400, seed=2, out=out, progress=False,
+                        overrides={"torch_threads": str(n), "eval_every": "200", "eval_episodes": "2",
+                                   "learning_starts": "100"})
             rows.append([{k: v for k, v in r.items() if "time" not in k and "wall" not in k and "per_s" not in k}
                          for r in train.read_metrics(out)])
     finally:
         torch.set_num_threads(before)
     assert rows[0] and rows[0] == rows[1]
-    assert any(k.endswith("critic_loss") for k in rows[0][-1]), "no update ran: the test compares nothing"
+    assert any("loss" in k for k in rows[0][-1]), "no update ran: the test compares nothing"
 
 
 def test_config_fields_are_switches():

@@ -231,7 +231,7 @@ def main(argv=None) -> int:
     result = {}
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    path = out / f"ant_speed_{time.strftime('%Y%m%d-%H%M%S')}.json"
+    path = out / f"ant_speed_{time.strftime('%Y%m%d-%H%M%S')}_{os.getpid()}.json"  # two sections may start together
 
     def save(extra=None):
         path.write_text(json.dumps({

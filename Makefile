@@ -39,8 +39,9 @@ lab-instructor: $(LAB_STAMP)
 	$(BIN)/jupyter lab --notebook-dir=tutorials --port=$(PORT) $(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS)
 
 ## test: the whole suite, notebooks and slow learning checks included, at the smoke budget, on TEST_WORKERS processes
+# one torch thread per test worker: the workers already fill the cores
 test: $(STAMP)
-	HRL_EDU_BUDGET=smoke $(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadgroup
+	HRL_EDU_BUDGET=smoke OMP_NUM_THREADS=$${OMP_NUM_THREADS:-1} $(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadgroup
 
 ## test-browser: only the tutorials' knobs in JupyterLab + headless Chromium (needs Debian's chromium; part of `make test`)
 test-browser: $(STAMP)

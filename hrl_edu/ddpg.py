@@ -53,7 +53,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from hrl_edu.fast_update import FastDDPG, fast_path
+from hrl_edu.fast_update import FastDDPG, fast_of, fast_path
 from hrl_edu.nets import (
     Critic,
     DeterministicActor,
@@ -206,7 +206,7 @@ class DDPG:
         """
         obs, goal, single = obs_goal_arrays(obs, goal, self.obs_dim, self.goal_dim)
         if self.config.fast_act and self.device.type == "cpu":
-            action = self._fast_path().greedy(obs, goal)
+            action = fast_of(self, FastDDPG).greedy(obs, goal)
         else:
             with torch.no_grad():
                 action = self.actor(torch.from_numpy(obs).to(self.device), torch.from_numpy(goal).to(self.device))

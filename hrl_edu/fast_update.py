@@ -68,14 +68,20 @@ def fast_path(fast_cls):
         def update(self, batch):
             if not self.config.fast_update:
                 return readable(self, batch)
-            fast = self.__dict__.get("_fast")
-            if fast is None or not fast.current():
-                fast = self._fast = fast_cls(self)
-            return fast(batch)
+            return fast_of(self, fast_cls)(batch)
 
         return update
 
     return attach
+
+
+def fast_of(learner, fast_cls):
+    """The learner's fast twin (built once, rebuilt when a network or optimiser was replaced): what
+    :func:`fast_path` runs, and what a greedy ``act`` may use."""
+    fast = learner.__dict__.get("_fast")
+    if fast is None or not isinstance(fast, fast_cls) or not fast.current():
+        fast = learner._fast = fast_cls(learner)
+    return fast
 
 
 # -------------------------------------------------------------------------------------------------

@@ -18,7 +18,9 @@ An experiment is ``experiments/<name>/spec.yaml``::
       surprise: main/curiosity.signal=surprise           # (or a list of them: one arm's seeds from two sweeps)
     instruments: [l1_subgoal_success]       # optional: metrics.csv columns shown per arm (mean of the last evaluations)
     protocol:
-      metric: eval_success_rate             # the score of an evaluation
+      metric: eval_success_rate             # the score of an evaluation: a metrics.csv column
+      offset: 0                             # optional: added to every evaluation's score, e.g. the episode length
+                                            # with metric eval_return turns -1/0 rewards into steps at the goal
       budget: 40000                         # env steps every run must reach; a run cut short is left out
                                             # (or {sweep: steps, ...}; default: each sweep spec's steps)
       seeds: 5                              # fewest seeds per arm for a verdict
@@ -75,7 +77,7 @@ ENDPOINTS = ("sustained", "mean")
 ENDPOINT_TEXT = {"sustained": "sustained (mean of the last evaluations)", "mean": "mean over evaluations"}
 SPEC_KEYS = ("name", "question", "tutorial", "regime", "sweeps", "arms", "protocol", "instruments", "notes")
 SWEEP_KEYS = ("spec", "runs", "from", "made_by")
-PROTOCOL_KEYS = ("metric", "budget", "seeds", "last", "level", "target", "comparisons", "baseline")
+PROTOCOL_KEYS = ("metric", "offset", "budget", "seeds", "last", "level", "target", "comparisons", "baseline")
 BASELINE_KEYS = ("arm", "max_sustained", "min_mean")
 TARGET_KEYS = ("arm", "score", "seeds")
 
@@ -294,6 +296,9 @@ def read_spec(name: str | Path) -> tuple[dict, Path]:
         v = proto.get(key, lo)
         if isinstance(v, bool) or not isinstance(v, int) or v < lo:
             raise ExperimentError(f"{path}: protocol.{key} must be an integer >= {lo}; got {v!r}")
+    offset = proto.get("offset", 0)
+    if isinstance(offset, bool) or not isinstance(offset, (int, float)) or not math.isfinite(offset):
+        raise ExperimentError(f"{path}: protocol.offset must be a finite number; got {offset!r}")
     level = proto.get("level", 0.95)
     if not isinstance(level, (int, float)) or not 0 < level < 1:
         raise ExperimentError(f"{path}: protocol.level must be in (0, 1); got {level!r}")
@@ -380,7 +385,7 @@ def _statuses(run: Path) -> dict[str, str]:
         return {}
 
 
-def score_run(run: Path, metric: str, budget: int, last: int, instruments=()) -> RunScore:
+def score_run(run: Path, metric: str, budget: int, last: int, instruments=(), offset: float = 0.0) -> RunScore:
     from hrl_edu.train import read_metrics
 
     try:
@@ -392,7 +397,7 @@ def score_run(run: Path, metric: str, budget: int, last: int, instruments=()) ->
     reached = [i for i, r in enumerate(rows) if r["env_steps"] >= budget]
     if reached:  # trained past the budget: scored on its evaluations up to it (nothing in training reads the total)
         rows = rows[: reached[0] + 1]
-    v = np.array([r[metric] for r in rows], dtype=float)
+    v = np.array([r[metric] for r in rows], dtype=float) + offset
     last_step = int(rows[-1]["env_steps"])
     commit = "unknown"
     cfg = run / "config.json"
@@ -411,14 +416,14 @@ def score_run(run: Path, metric: str, budget: int, last: int, instruments=()) ->
 def load_experiment(name: str | Path) -> Experiment:
     """Read an experiment's spec and runs, score every run and answer its comparisons by the protocol."""
     spec, folder = read_spec(name)
-    proto = {"metric": "eval_success_rate", "seeds": report.MIN_SEEDS, "last": 3, "level": 0.95,
+    proto = {"metric": "eval_success_rate", "offset": 0, "seeds": report.MIN_SEEDS, "last": 3, "level": 0.95,
              "comparisons": [], **spec["protocol"]}
     budgets = _budgets(spec, folder)
     found = _arm_runs(spec, folder)
     instruments = spec.get("instruments") or []
     if not isinstance(instruments, list) or not all(isinstance(k, str) for k in instruments):
         raise ExperimentError(f"{folder / 'spec.yaml'}: instruments is a list of metrics.csv columns; got {instruments!r}")
-    arms = {arm: [score_run(r, proto["metric"], budgets[sw], proto["last"], instruments) for r in runs]
+    arms = {arm: [score_run(r, proto["metric"], budgets[sw], proto["last"], instruments, proto["offset"]) for r in runs]
             for arm, (sw, runs) in found.items()}
     exp = Experiment(name=spec.get("name", folder.name), folder=folder, spec=spec, protocol=proto, arms=arms,
                      budgets={arm: budgets[sw] for arm, (sw, _) in found.items()})
@@ -530,7 +535,7 @@ def format_compare(exp: Experiment) -> str:
     p = exp.protocol
     budgets = sorted(set(exp.budgets.values()))
     lines = [f"{exp.name}: {exp.spec['question']}",
-             f"protocol: {p['metric']} at {' / '.join(f'{b:,}' for b in budgets) or '?'} env steps, sustained = mean of the last {p['last']} "
+             f"protocol: {_metric_text(p)} at {' / '.join(f'{b:,}' for b in budgets) or '?'} env steps, sustained = mean of the last {p['last']} "
              f"evaluations, >= {p['seeds']} seeds per arm, Welch {p['level']:.0%}, Holm over "
              f"{len(exp.comparisons)} tests", ""]
     lines += arm_table(exp) + [""]
@@ -551,6 +556,10 @@ def regime_text(r: dict) -> str:
     ok = r["room"] and r["learns"]
     return (f"baseline {r['arm']} ({r['n']} finished seeds): sustained {r['sustained']:.2f}, mean over evaluations "
             f"{r['mean']:.2f}: {room}, {learns} -> {'an effect either way can show here' if ok else 'not a regime that can answer'}")
+
+
+def _metric_text(p: dict) -> str:
+    return p["metric"] + (f" {'+' if p['offset'] > 0 else '-'} {abs(p['offset']):g}" if p.get("offset") else "")
 
 
 def target_text(t: dict) -> str:
@@ -608,7 +617,7 @@ def readme(exp: Experiment, figure: Path | None = None) -> str:
     if spec.get("regime"):
         out += [f"**Regime.** {spec['regime'].strip()}", ""]
     budgets = " / ".join(f"{b:,}" for b in sorted(set(exp.budgets.values()))) or "?"
-    out += [f"**Protocol.** `{p['metric']}` at a fixed budget ({budgets} env steps), every seed run to the "
+    out += [f"**Protocol.** `{_metric_text(p)}` at a fixed budget ({budgets} env steps), every seed run to the "
             f"end; the sustained score is the mean of a run's last {p['last']} evaluations, shown beside the mean "
             f"over evaluations. Verdicts need >= {p['seeds']} finished seeds per arm; Welch's {p['level']:.0%} "
             f"interval and p, Holm-adjusted across the {len(exp.comparisons)} tests below (comparisons x the two "

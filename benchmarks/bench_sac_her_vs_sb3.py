@@ -549,21 +549,25 @@ def _success_at(runs: list[dict], steps: list[int]) -> list[list[float]]:
 
 
 def _compare(a_runs: list[dict], b_runs: list[dict]) -> dict:
-    """Greedy success of a against b at their common evaluations: final and mean over evaluations, with the
-    difference, the pooled sd (the target's rule: difference >= -pooled sd) and a Welch 95 % interval."""
-    from hrl_edu.report import verdict, welch_diff_ci
+    """Greedy success of a against b at their common evaluations, on the protocol's two endpoints (the sustained
+    score, the mean of the last 3 evaluations, and the mean over evaluations): Welch's interval, p and the
+    Holm-adjusted verdict over both (:func:`hrl_edu.experiments.family_verdicts`), and the speed target's rule
+    (difference >= -pooled sd)."""
+    from hrl_edu import experiments
 
     steps = sorted(set.intersection(*(set(r["env_steps"] for r in run["rows"]) for run in a_runs + b_runs)))
-    sa, sb = _success_at(a_runs, steps), _success_at(b_runs, steps)
+    sa, sb = np.array(_success_at(a_runs, steps)).T, np.array(_success_at(b_runs, steps)).T   # (seeds, evals)
+    ends = {"sustained": (lambda m: [experiments.sustained(row) for row in m]),
+            "mean_over_evals": (lambda m: [float(row.mean()) for row in m])}
+    pairs = {key: (f(sa), f(sb)) for key, f in ends.items()}
+    rows = experiments.family_verdicts(list(pairs.values()))
     out = {"steps": steps}
-    for key, xa, xb in (("final", sa[-1], sb[-1]),
-                        ("mean_over_evals", [float(np.mean(c)) for c in zip(*sa, strict=True)],
-                         [float(np.mean(c)) for c in zip(*sb, strict=True)])):
+    for (key, (xa, xb)), row in zip(pairs.items(), rows, strict=True):
         (ma, sda), (mb, sdb) = _ms(xa), _ms(xb)
         pooled = float(np.sqrt((sda ** 2 + sdb ** 2) / 2))
-        ci = welch_diff_ci(xa, xb)
-        out[key] = {"a": (ma, sda), "b": (mb, sdb), "diff": ma - mb, "pooled_sd": pooled,
-                    "pass": ma - mb >= -pooled, "welch95": ci, "verdict": verdict(ci)}
+        out[key] = {"a": (ma, sda), "b": (mb, sdb), "diff": row["difference"], "pooled_sd": pooled,
+                    "pass": row["difference"] >= -pooled, "welch95": (row["lo"], row["hi"]), "p": row["p"],
+                    "p_holm": row["p_holm"], "verdict": row["verdict"]}
     return out
 
 
@@ -591,9 +595,9 @@ def summarise_variants(runs: list[dict], variants: list[str], learning_starts: i
 
 def print_variants(vs: dict) -> str:
     lines = ["Variants of hrl-edu (the base run's settings, then the variant's --set pairs), per seed against the base",
-             "hrl-edu run and SB3 of the same seed. Success: final evaluation and mean over evaluations, difference with",
-             "the pooled sd and Welch's 95 % interval.", "",
-             "| variant | env steps/s | / hrl-edu base | / SB3 | / SB3 matched | final success | - base [Welch 95 %] "
+             "hrl-edu run and SB3 of the same seed. Success: sustained (mean of the last 3 evaluations) and mean over",
+             "evaluations, difference with the pooled sd and Welch's 95 % interval (verdict Holm-adjusted over both).", "",
+             "| variant | env steps/s | / hrl-edu base | / SB3 | / SB3 matched | sustained success | - base [Welch 95 %] "
              "| - SB3 (pooled sd) | - SB3 matched (pooled sd) | mean over evals | - base [Welch 95 %] | - SB3 (pooled sd) "
              "| - SB3 matched (pooled sd) | peak RSS MB |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
@@ -602,7 +606,7 @@ def print_variants(vs: dict) -> str:
         for ref in ("hrl-edu", "SB3", SB3_MATCHED):
             r = d.get(f"ratio_vs_{ref}")
             cells.append(f"{r[0]:.2f}x ± {r[1]:.2f}" if r else "-")
-        for key in ("final", "mean_over_evals"):
+        for key in ("sustained", "mean_over_evals"):
             b, sb = d.get("success_vs_hrl-edu", {}).get(key), d["success_vs_SB3"][key]
             sm = d.get(f"success_vs_{SB3_MATCHED}", {}).get(key)
             cells.append(f"{sb['a'][0]:.2f} ± {sb['a'][1]:.2f}")
@@ -676,8 +680,10 @@ def summarise(env_id: str, runs: list[dict], learning_starts: int) -> dict:
             "mean_over_evals_pass": float(np.mean(auc_h) - np.mean(auc_s)) >= -pooled_auc,
         }
         cmp = _compare(by["hrl-edu"], by["SB3"])
-        out["target_success"].update(final_welch95=cmp["final"]["welch95"],
-                                     mean_over_evals_welch95=cmp["mean_over_evals"]["welch95"])
+        out["target_success"].update(sustained_welch95=cmp["sustained"]["welch95"],
+                                     sustained_verdict=cmp["sustained"]["verdict"],
+                                     mean_over_evals_welch95=cmp["mean_over_evals"]["welch95"],
+                                     mean_over_evals_verdict=cmp["mean_over_evals"]["verdict"])
     target = SPEED_TARGET_OWN if MATCHED["defaults"] == "own" else SPEED_TARGET
     out["target_speed"] = {"ratio": out["ratio_steps_per_s"][0], "target": target,
                            "pass": out["ratio_steps_per_s"][0] >= target}
@@ -736,9 +742,10 @@ def print_summary(summary: dict, header: str) -> str:
             f"{ts['final_diff']:+.2f} vs -{ts['final_pooled_sd']:.2f} -> {'PASS' if ts['final_pass'] else 'FAIL'}; "
             f"mean over all evals {ts['mean_over_evals_hrl_edu'][0]:.2f} vs {ts['mean_over_evals_sb3'][0]:.2f} "
             f"({ts['mean_over_evals_diff']:+.2f} vs -{ts['mean_over_evals_pooled_sd']:.2f}) -> "
-            f"{'PASS' if ts['mean_over_evals_pass'] else 'FAIL'}; Welch 95 % of the difference: final "
-            f"[{ts['final_welch95'][0]:+.2f}, {ts['final_welch95'][1]:+.2f}], mean over evals "
-            f"[{ts['mean_over_evals_welch95'][0]:+.2f}, {ts['mean_over_evals_welch95'][1]:+.2f}]"
+            f"{'PASS' if ts['mean_over_evals_pass'] else 'FAIL'}; Welch 95 % of the difference (Holm over the two): "
+            f"sustained [{ts['sustained_welch95'][0]:+.2f}, {ts['sustained_welch95'][1]:+.2f}] {ts['sustained_verdict']}, "
+            f"mean over evals [{ts['mean_over_evals_welch95'][0]:+.2f}, {ts['mean_over_evals_welch95'][1]:+.2f}] "
+            f"{ts['mean_over_evals_verdict']}"
         )
     lines.append(
         f"Target 'at least {tv['target']}x SB3 env steps/s': {tv['ratio']:.2f}x -> {'PASS' if tv['pass'] else 'FAIL'}"

@@ -162,7 +162,7 @@ def test_a_run_saved_before_the_window_normalisation_loads_as_it_was_made():
     """A config.json without ``normalisation`` (made when CHAC's min/max was the only one) loads with min/max."""
     from hrl_edu import train
 
-    run = train.load_run(Path(__file__).resolve().parents[1] / "data" / "rchac" / "runs" / "Point_rchac_s0")
+    run = train.load_run(Path(__file__).resolve().parents[1] / "data" / "rchac" / "runs" / "point_rchac" / "Point_rchac_s0")
     assert run.sections["curiosity"].normalisation == "minmax"
     assert run.sections["regularisation"].stable_reduce == "sum"
     assert run.sections["hac_reg"].novelty == "visits"

@@ -219,7 +219,7 @@ def test_train_load_run_and_resume_exactly(tmp_path):
 @pytest.mark.slow
 def test_hsac_dcl_improves_on_arm_reach(tmp_path):
     """Seeded end-to-end: 10 000 steps of hsac-dcl (paper curriculum, Ng shaping) on ArmReach, evaluated at 5 000 and
-    10 000 steps only (the curve every 1 000 steps, over 3 seeds, is data/hsac_dcl/runs/dcl-paper-ng_ArmReach7DoF_s*).
+    10 000 steps only (the curve every 1 000 steps, over 3 seeds, is data/hsac_dcl/runs/hsac_dcl/dcl-paper-ng_ArmReach7DoF_s*).
 
     The evaluation set (20 goals, seeds 10000-10019) is easier than it looks: doing nothing already solves 4 goals
     (0.20), since some goals lie within the threshold at reset. Stated result (seed 0, this code): success 0.05 and

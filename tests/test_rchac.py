@@ -173,7 +173,7 @@ def test_rchac_trains_end_to_end_on_the_point_mass(tmp_path):
 
     Not asserted here: that level 0 gets better at reaching the top level's latent subgoals. With phi held fixed after
     episode 10 (``regularisation.interval=1000000``), seed 0's level-0 hit rate over 20k steps was 0.12, 0.03, 0.005,
-    0.075, 0.045 per 4k-step window: no rise at a test's budget. The shipped runs (data/rchac/runs/Point_rchac_s{0,1,2},
+    0.075, 0.045 per 4k-step window: no rise at a test's budget. The shipped runs (data/rchac/runs/point_rchac/Point_rchac_s{0,1,2},
     40k steps) rise from 0.01-0.04 at 10k to 0.41-0.48 at 40k, under a phi relearned every 20 episodes.
     """
     out = train.train("rchac", "PointFourRooms-v0", steps=12_000, seed=0, out=tmp_path / "r", progress=False,

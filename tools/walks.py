@@ -1,6 +1,6 @@
 """Where a 2-level HAC sweep's greedy episodes go: each seed's checkpoint traced on the 20 evaluation goals.
 
-    python benchmarks/seed_tasks/walks.py ant_four_rooms          # data/seed_tasks/ant_four_rooms_walks.{json,png}
+    python tools/walks.py ant_four_rooms          # data/seed_tasks/ant_four_rooms_walks.{json,png}
 
 Success alone says that an episode failed, not where. For each run with a checkpoint this plays the evaluation
 goals (seeds eval_seed .. eval_seed + 19, the episodes of the run's own evaluation) through
@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "data" / "seed_tasks"
 
 
@@ -56,7 +56,7 @@ def main(argv=None) -> int:
     if not runs:
         raise SystemExit(f"no run of {sweep} has a checkpoint.pt to trace")
     fig, axes = plt.subplots(1, len(runs), figsize=(3.3 * len(runs), 3.5), constrained_layout=True, squeeze=False)
-    result = {"command": f"python benchmarks/seed_tasks/walks.py {args.sweep}" + (f" --episodes {args.episodes}" if args.episodes != 20 else ""),
+    result = {"command": f"python tools/walks.py {args.sweep}" + (f" --episodes {args.episodes}" if args.episodes != 20 else ""),
               "commit": git_commit(), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "runs": {}}
     for ax, r in zip(axes[0], runs, strict=True):
         run = train.load_run(sweep / r["name"])

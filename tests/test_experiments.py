@@ -155,7 +155,7 @@ def test_a_run_cut_short_is_left_out_and_never_counted_for_a_target(tiny):
     spec.write_text(SPEC.replace("seeds: 5}", "seeds: 6}"))
     (target,) = experiments.load_experiment("tiny").targets
     assert target["reached"] == 5 and not target["met"]
-    assert "1 cut short, not counted" in experiments._target_text(target)
+    assert "1 cut short, not counted" in experiments.target_text(target)
 
 
 def test_offset_shifts_every_score_and_no_difference(tiny):

@@ -566,7 +566,8 @@ def target_text(t: dict) -> str:
     short = t["runs"] - t["n"]
     cut = f" ({short} cut short, not counted)" if short else ""
     return (f"{t['arm']} sustained >= {t['score']} in >= {t['seeds']} seeds at {t['budget']:,} env steps: "
-            f"{t['reached']} of {t['n']} finished runs{cut}: {'met' if t['met'] else 'not met'}")
+            f"{t['reached']} of {t['n']} finished runs{cut}: "
+            f"{'met' if t['met'] else 'open (too few finished runs to reach it yet)' if t['n'] < t['seeds'] and t['runs'] == t['n'] else 'not met'}")
 
 
 def _commit() -> str:

@@ -1,7 +1,7 @@
 # 2-level HAC on AntReacher-v0 (walk the torso to a goal >= 8 m away), 300k env steps per run, 3 seeds.
 #   hrl-edu sweep experiments/seed_tasks/ant_reacher.yaml --out data/seed_tasks/ant_reacher --workers 3
 #   hrl-edu report data/seed_tasks/ant_reacher --threshold 0.8
-# What differs from HAC's code, and why (each measured; see data/seed_tasks/README.md and tutorial 09):
+# What differs from HAC's code, and why (each measured; see experiments/seed_tasks/README.md and tutorial 09):
 #   body heavy            HAC's light body flips onto its back under random torques and stays there
 #   subgoal xy            level 0 is sent to positions; HAC's subgoals also ask for a velocity
 #   normalise_inputs      running mean/std of obs and goal (OpenAI HER): level 0 alone learns with it only

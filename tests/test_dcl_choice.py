@@ -56,8 +56,8 @@ def test_graded_push_has_three_subgoals_none_reached_at_the_start():
         for sg in sgs[1:]:  # the block must move for nudge and push
             assert not sg.success(sg.achieved_of(obs), sg.target_of(obs, obs["desired_goal"])), (seed, sg.name)
         nudge, push = sgs[1], sgs[2]
-        move = lambda sg: np.linalg.norm(sg.target_of(obs, obs["desired_goal"]) - sg.achieved_of(obs))  # noqa: E731
-        assert move(nudge) < move(push)  # nudge asks for a shorter push than the task
+        move = [np.linalg.norm(sg.target_of(obs, obs["desired_goal"]) - sg.achieved_of(obs)) for sg in (nudge, push)]
+        assert move[0] < move[1]  # nudge asks for a shorter push than the task
     e.close()
 
 

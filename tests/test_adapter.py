@@ -321,5 +321,5 @@ def test_maze_sweep_specs_are_valid(name):
 
     from hrl_edu import sweep
 
-    spec = sweep.load_spec(Path(__file__).resolve().parent.parent / "benchmarks" / "maze" / f"{name}.yaml")
+    spec = sweep.load_spec(Path(__file__).resolve().parent.parent / "experiments" / "maze" / f"{name}.yaml")
     assert spec.algo == name and spec.env == "PointMaze_UMaze-v3" and len(spec.seeds) == 3

@@ -70,8 +70,8 @@ def test_each_recipe_is_the_set_up_its_runs_measured(name):
         assert saved.get("env_kwargs", {}) == kw["env_kwargs"] and saved.get("preset") == kw["preset"]
         for section, fields in {"train": saved["train"], **saved["sections"]}.items():
             for key, value in fields.items():
-                if key in ("seed", "env_id", "total_steps") or key not in mine[section]:
-                    continue  # the seed is the run's; a field the code no longer has cannot differ
+                if key in ("seed", "env_id", "total_steps", "torch_threads") or key not in mine[section]:
+                    continue  # the seed is the run's; threads do not change results; a removed field cannot differ
                 assert mine[section][key] == value, f"{run}: {section}.{key} is {value!r}, recipe {mine[section][key]!r}"
 
 

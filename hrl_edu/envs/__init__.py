@@ -112,7 +112,8 @@ def make(env_id: str, adapter: dict | None = None, **kwargs) -> gym.Env:
             f"unknown env id {env_id!r}.{hint} hrl-edu envs: {', '.join(env_ids())}; "
             f"any registered gymnasium id with a dict goal observation also works.{extra}"
         )
-    _check_kwargs(env_id, kwargs)
+    if env_id.startswith("hrl_edu/"):  # our envs' constructors name every argument; others may route **kwargs anywhere
+        _check_kwargs(env_id, kwargs)
     if robotics.available() and "gymnasium_robotics" in str(gym.spec(env_id).entry_point):
         robotics.register()  # the Fetch fix, also for an id registered before hrl_edu was imported
         return GoalEnvAdapter(gym.make(env_id, **kwargs), **(adapter or {}))

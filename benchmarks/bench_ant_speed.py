@@ -36,6 +36,9 @@ import hrl_edu  # noqa: F401  (registers the envs)
 from hrl_edu import train
 from hrl_edu.envs.ant import INITIAL_QPOS
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_ant_cost import _Timer  # noqa: E402  (the same per-call timer as the cost profile)
+
 #: the chosen set-up (attribution.yaml, arm c_hac_time_scales)
 ENV_KWARGS = {"body": "heavy", "subgoal": "xy"}
 OVERRIDES = {"ddpg.normalise_inputs": "true", "l0_goal_horizon": "100", "time_scales": "25,20",
@@ -50,18 +53,6 @@ ARMS = {
 }
 
 
-class _Timer:
-    def __init__(self):
-        self.s = 0.0
-
-    def wrap(self, fn):
-        def inner(*a, **k):
-            t = time.perf_counter()
-            try:
-                return fn(*a, **k)
-            finally:
-                self.s += time.perf_counter() - t
-        return inner
 
 
 def build(env_kwargs: dict, overrides: dict, seed: int = 0):

@@ -248,9 +248,9 @@ def main(argv: list[str] | None = None) -> int:
                     print(f"{name}: cannot be read: {exc}")
                     continue
                 runs = [r for rs in exp.arms.values() for r in rs]
-                done = sum(r.complete for r in runs)
+                done = sum(r.counted for r in runs)
                 budgets = " / ".join(f"{b:,}" for b in sorted(set(exp.budgets.values()))) or "?"
-                print(f"{name}: {exp.spec['question']}\n    {len(exp.arms)} arms, {done} of {len(runs)} runs at "
+                print(f"{name}: {exp.spec['question']}\n    {len(exp.arms)} arms, {done} of {len(runs)} runs in one piece at "
                       f"their budget ({budgets} env steps)")
             return 0
         if args.command == "run-experiment":

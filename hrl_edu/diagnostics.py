@@ -284,8 +284,8 @@ def probe_inputs(run_dir: str | Path, episodes: int = 5, max_steps: int = 200, s
     """
     import json
 
-    from hrl_edu.envs import contract
     from hrl_edu.agent import make_env
+    from hrl_edu.envs import contract
 
     data = json.loads((Path(run_dir) / "config.json").read_text())
     sections = data.get("sections", {})

@@ -35,7 +35,12 @@ An experiment is ``experiments/<name>/spec.yaml``::
 **The protocol.** Every run is scored on two endpoints, always shown side by side: the *sustained score*, the
 mean of its last ``last`` evaluations (what the agent holds at the budget, not its best moment), and the *mean
 over evaluations* (an area under the curve, which also credits learning sooner). A run whose last evaluation is
-below the budget was cut short: it is listed, marked, and left out of every verdict and target. A run trained
+below the budget was cut short: it is listed, marked, and left out of every verdict and target. So is a run
+that was not trained in one piece: one continued from ``checkpoint.pt`` with empty replay buffers (a *warm
+restart*, ``config.json``'s ``warm_restarts``) is another experiment, another arm. A run continued from its
+``resume.pt`` (replay buffers, optimisers and random states; ``config.json``'s ``resumes``) under the commit it
+started with is the same run: its metrics equal those of the run that never stopped (``tests/test_train.py`` and
+``tests/test_chac.py`` check it), so it counts. A run trained
 past the budget is scored on its evaluations up to the first one at or beyond the budget: the same numbers as a
 run stopped there, since no schedule in training reads the total number of steps. For each
 comparison and endpoint, the difference of means over seeds gets Welch's interval and p-value; the p-values of
@@ -184,10 +189,18 @@ class RunScore:
     final: float
     n_evals: int
     commit: str = "unknown"
+    restarted: str = ""
+    """why the run is not one piece, or "": continued from checkpoint.pt with empty replay buffers (a warm restart),
+    or resumed from resume.pt under another commit than it started with; such a run is another arm, left out"""
     in_progress: bool = False
     """its sweep's manifest says it is still pending or running (not finished, not cut short)"""
     instruments: dict[str, float] = field(default_factory=dict)
     """the spec's instrument columns, each the mean of the run's last ``last`` evaluations (NaN where absent)"""
+
+    @property
+    def counted(self) -> bool:
+        """finished at the budget in one piece: the runs verdicts and targets count"""
+        return self.complete and not self.restarted
 
 
 @dataclass
@@ -210,7 +223,7 @@ class Experiment:
         """Per arm, per endpoint (and ``final``), the scores of its finished runs in seed order."""
         out = {}
         for arm, runs in self.arms.items():
-            done = [r for r in runs if r.complete]
+            done = [r for r in runs if r.counted]
             out[arm] = {k: np.array([getattr(r, k) for r in done]) for k in (*ENDPOINTS, "final")}
             out[arm]["seeds"] = np.array([r.seed for r in done])
         return out
@@ -399,14 +412,21 @@ def score_run(run: Path, metric: str, budget: int, last: int, instruments=(), of
         rows = rows[: reached[0] + 1]
     v = np.array([r[metric] for r in rows], dtype=float) + offset
     last_step = int(rows[-1]["env_steps"])
-    commit = "unknown"
+    commit, restarted = "unknown", ""
     cfg = run / "config.json"
     if cfg.exists():
         try:
-            commit = json.loads(cfg.read_text()).get("commit", "unknown")
+            data = json.loads(cfg.read_text())
         except json.JSONDecodeError:
-            pass
-    return RunScore(run=run, seed=_seed_of(run), last_step=last_step, complete=last_step >= budget,
+            data = {}
+        commit = data.get("commit", "unknown")
+        warm = [w for w in data.get("warm_restarts", []) if w.get("env_steps", 0) < budget]
+        moved = [r for r in data.get("resumes", []) if r.get("env_steps", 0) < budget and r.get("commit") != commit]
+        if warm:
+            restarted = "warm-restarted at " + ", ".join(f"{w['env_steps'] // 1000}k" for w in warm)
+        elif moved:
+            restarted = "resumed under another commit at " + ", ".join(f"{r['env_steps'] // 1000}k" for r in moved)
+    return RunScore(run=run, seed=_seed_of(run), last_step=last_step, complete=last_step >= budget, restarted=restarted,
                     sustained=sustained(v, last), mean=float(v.mean()), final=float(v[-1]), n_evals=len(v),
                     commit=commit, in_progress=last_step < budget and _statuses(run).get(run.name) in
                     ("pending", "running", "interrupted"),
@@ -455,6 +475,7 @@ def load_experiment(name: str | Path) -> Experiment:
         s = scores[t["arm"]]["sustained"]
         hit = int((s >= t["score"]).sum())
         exp.targets.append({**t, "reached": hit, "n": len(s), "runs": len(arms[t["arm"]]),
+                            "restarted": sum(bool(r.complete and r.restarted) for r in arms[t["arm"]]),
                             "budget": exp.budgets[t["arm"]], "met": bool(hit >= t["seeds"])})
     return exp
 
@@ -481,8 +502,9 @@ def arm_table(exp: Experiment) -> list[str]:
     rows = ["| arm | budget | finished / runs | sustained: mean +- sd | per seed | mean over evaluations | per seed |",
             "| --- | --- | --- | --- | --- | --- | --- |"]
     for arm, runs in exp.arms.items():
-        done = [r for r in runs if r.complete]
+        done = [r for r in runs if r.counted]
         short = [r for r in runs if not r.complete]
+        pieces = [r for r in runs if r.complete and r.restarted]
         cells = []
         for ep in ENDPOINTS:
             v = np.array([getattr(r, ep) for r in done])
@@ -496,6 +518,8 @@ def arm_table(exp: Experiment) -> list[str]:
             status += " (training: " + ", ".join(f"s{r.seed} at {r.last_step // 1000}k" for r in going) + ")"
         if cut:
             status += " (cut short: " + ", ".join(f"s{r.seed} at {r.last_step // 1000}k" for r in cut) + ")"
+        if pieces:
+            status += " (not one piece, not counted: " + ", ".join(f"s{r.seed} {r.restarted}" for r in pieces) + ")"
         rows.append(f"| {arm} | {exp.budgets[arm] // 1000}k | {status} | {cells[0]} | {cells[1]} | {cells[2]} | {cells[3]} |")
     return rows
 
@@ -507,7 +531,7 @@ def instrument_table(exp: Experiment) -> list[str]:
         return []
     rows = ["| arm | " + " | ".join(f"`{k}`" for k in keys) + " |", "| --- |" + " --- |" * len(keys)]
     for arm, runs in exp.arms.items():
-        done = [r for r in runs if r.complete]
+        done = [r for r in runs if r.counted]
         cells = []
         for k in keys:
             v = np.array([r.instruments.get(k, float("nan")) for r in done], dtype=float)
@@ -563,8 +587,10 @@ def _metric_text(p: dict) -> str:
 
 
 def target_text(t: dict) -> str:
-    short = t["runs"] - t["n"]
-    cut = f" ({short} cut short, not counted)" if short else ""
+    pieces = t.get("restarted", 0)
+    short = t["runs"] - t["n"] - pieces
+    left = [f"{short} cut short"] * bool(short) + [f"{pieces} not trained in one piece"] * bool(pieces)
+    cut = f" ({', '.join(left)}, not counted)" if left else ""
     return (f"{t['arm']} sustained >= {t['score']} in >= {t['seeds']} seeds at {t['budget']:,} env steps: "
             f"{t['reached']} of {t['n']} finished runs{cut}: "
             f"{'met' if t['met'] else 'open (too few finished runs to reach it yet)' if t['n'] < t['seeds'] and t['runs'] == t['n'] else 'not met'}")
@@ -590,7 +616,7 @@ def plot(exp: Experiment, path: Path | None = None) -> Path | None:
 
     from hrl_edu import plots
 
-    groups = {arm: [r.run for r in runs if r.complete] for arm, runs in exp.arms.items()}
+    groups = {arm: [r.run for r in runs if r.counted] for arm, runs in exp.arms.items()}
     groups = {k: v for k, v in groups.items() if v}
     if not groups:
         return None
@@ -685,7 +711,7 @@ def index(names: list[str] | None = None) -> str:
            "| --- | --- | --- | --- | --- |"]
     for name in names:
         exp = load_experiment(name)
-        arms = ", ".join(f"{a} {sum(r.complete for r in rs)}/{len(rs)}" for a, rs in exp.arms.items())
+        arms = ", ".join(f"{a} {sum(r.counted for r in rs)}/{len(rs)}" for a, rs in exp.arms.items())
         seen, answers = set(), []
         for row in exp.comparisons:
             if (row["a"], row["b"]) in seen:

@@ -198,6 +198,10 @@ def train(
         env.reset(seed=train_cfg.seed)  # then overwrite its random state with the saved one
         env.unwrapped.np_random.bit_generator.state = res["env_rng"]
         first_seed = None
+        # an exact continuation is the same run; recorded so that a reader (and the protocol) can check the commit
+        data = json.loads((out / "config.json").read_text())
+        data.setdefault("resumes", []).append({"env_steps": int(env_steps), "commit": git_commit()})
+        (out / "config.json").write_text(json.dumps(data, indent=2))
         rows = [r for r in runs.read_rows(out) if r["env_steps"] <= env_steps]
     else:
         (out / "config.json").write_text(

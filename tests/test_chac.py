@@ -82,3 +82,19 @@ def test_hac_checkpoint_is_refused_by_chac(tmp_path):
     chac = curiosity.CHAC(run.make_env(), run.sections["hac"], run.sections["ddpg"], CuriosityConfig(hidden=(16,)))
     with pytest.raises(ValueError, match="no forward models"):
         chac.load_state_dict(state["agent"])
+
+
+@pytest.mark.parametrize("algo", ["hac", "chac"])
+def test_interrupted_run_resumed_from_resume_pt_equals_the_run_in_one_piece(tmp_path, algo):
+    """A run stopped at an evaluation and continued from resume.pt (replay buffers, optimisers, random states and
+    the curiosity normaliser) writes the same metrics as the run that never stopped: the resumed run is the same
+    experiment, unlike a warm restart from checkpoint.pt alone."""
+    extra = {"curiosity.hidden": "16", "curiosity.normalisation": "minmax"} if algo == "chac" else {}
+    kw = dict(seed=0, overrides={**SMALL, **extra}, progress=False)
+    whole = train.train(algo, "PointFourRooms-v0", steps=1200, out=tmp_path / "whole", **kw)
+    part = train.train(algo, "PointFourRooms-v0", steps=800, out=tmp_path / "part", **kw)
+    train.train(algo, "PointFourRooms-v0", steps=1200, out=part, resume=True, **kw)
+    a, b = train.read_metrics(whole), train.read_metrics(part)
+    keys = [k for k in a[0] if k != "wall_s"]
+    assert [int(r["env_steps"]) for r in b][-1] >= 1200 and len(a) == len(b) >= 3
+    assert [[r[k] for k in keys] for r in a] == [[r[k] for k in keys] for r in b]

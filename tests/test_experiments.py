@@ -224,3 +224,29 @@ def test_the_shipped_experiments_load():
     exp = experiments.load_experiment("hsac_dcl_reach")
     assert exp.protocol["offset"] == 50 and min(exp.scores["sac-her"]["mean"]) > 0
     assert report.MIN_SEEDS == exp.protocol["seeds"]
+
+
+def test_a_warm_restarted_run_is_another_arm_but_an_exact_resume_counts(tiny):
+    """A run continued with empty replay buffers is not the experiment its arm names: it is listed, not counted.
+    A run continued from resume.pt under its own commit is the same run and counts; under another commit it does not."""
+    import json
+
+    run = tiny / "data" / "tiny" / "new_s0"
+    cfg = {"commit": "abc1234", "resumes": [{"env_steps": 2000, "commit": "abc1234"}]}
+    (run / "config.json").write_text(json.dumps(cfg))
+    exp = experiments.load_experiment("tiny")
+    assert 0 in exp.scores["new"]["seeds"].tolist() and exp.arms["new"][0].restarted == ""
+    (run / "config.json").write_text(json.dumps({**cfg, "resumes": [{"env_steps": 2000, "commit": "def5678"}]}))
+    exp = experiments.load_experiment("tiny")
+    assert 0 not in exp.scores["new"]["seeds"].tolist() and "another commit" in exp.arms["new"][0].restarted
+    (run / "config.json").write_text(json.dumps({"commit": "abc1234", "warm_restarts": [{"env_steps": 3000}]}))
+    exp = experiments.load_experiment("tiny")
+    assert 0 not in exp.scores["new"]["seeds"].tolist()
+    assert exp.comparison("new", "old")["n_a"] == 4
+    (target,) = exp.targets
+    assert target["reached"] == 4 and not target["met"]
+    assert "1 not trained in one piece" in experiments.target_text(target)
+    assert "s0 warm-restarted at 3k" in "\n".join(experiments.arm_table(exp))
+    # a warm restart after the budget (a run extended later) does not change what it measured at the budget
+    (run / "config.json").write_text(json.dumps({"commit": "abc1234", "warm_restarts": [{"env_steps": 5000}]}))
+    assert 0 in experiments.load_experiment("tiny").scores["new"]["seeds"].tolist()

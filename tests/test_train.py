@@ -60,6 +60,9 @@ def test_resume_continues_exactly(tmp_path):
     resumed = _rows(part)
     assert [r["env_steps"] for r in resumed] == ["200", "400", "600"]
     assert _without_wall(resumed) == _without_wall(full)
+    # the continuation is on record with its commit, so the protocol can tell it from a run resumed under other code
+    cfg = json.loads((part / "config.json").read_text())
+    assert [r["env_steps"] for r in cfg["resumes"]] == [400] and cfg["resumes"][0]["commit"] == cfg["commit"]
 
 
 def test_load_run_from_directory_alone_is_the_trained_agent(tmp_path):

@@ -39,8 +39,8 @@ def test_tuned_preset_values(task, scales, updates, noise):
 
 def test_learn_entries_are_shipped():
     assert {e["name"] for e in LEARN} == {"learn_ur5", "learn_causal", "learn_ant"}
-    superseded = [e for e in MANIFEST if "superseded" in e]
-    assert all(e["superseded"].startswith("made with --preset tuned before") for e in superseded)
+    superseded = [e for e in MANIFEST if "superseded" in e and e["name"].startswith("learn_")]
+    assert superseded and all(e["superseded"].startswith("made with --preset tuned before") for e in superseded)
 
 
 @pytest.mark.parametrize("entry", LEARN, ids=lambda e: e["name"])

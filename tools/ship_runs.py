@@ -61,6 +61,8 @@ def ship() -> None:
     manifest_path = ROOT / "data" / "manifest.json"
     manifest = json.loads(manifest_path.read_text())
     entries = [e for e in manifest["entries"] if e["name"] not in keep]
+    # what a person wrote about an entry (why it is superseded, how it was made) survives its rewrite
+    notes = {e["name"]: {k: e[k] for k in ("superseded", "note") if k in e} for e in manifest["entries"]}
     for name, (sweep, runs) in keep.items():
         cfgs = [json.loads((DATA / sweep / r["name"] / "config.json").read_text()) for r in runs]
         last = [read_metrics(DATA / sweep / r["name"])[-1] for r in runs]
@@ -79,6 +81,7 @@ def ship() -> None:
             "commands": [c["command"] + f" --out data/seed_tasks/{sweep}/{r['name']}" for c, r in zip(cfgs, runs, strict=True)],
             "commit": cfgs[0]["commit"],
             "date": time.strftime("%Y-%m-%d", time.gmtime()),
+            **notes.get(name, {}),
         })
     manifest["entries"] = entries
     manifest_path.write_text(json.dumps(manifest, indent=2) + "\n")

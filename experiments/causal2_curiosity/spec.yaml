@@ -14,6 +14,7 @@ arms:
   surprise_window: main/surprise_window
   matched_window: main/matched_window
   shuffled_window: main/shuffled_window
+instruments: [l0_curiosity_p10, l0_curiosity_p90, l1_curiosity_p10, l1_curiosity_p90, l1_subgoal_success]
 protocol:
   metric: eval_success_rate
   seeds: 5

@@ -1,8 +1,8 @@
 # 2-level HAC on PointFourRooms-v0 with the papers' schedule (HAC's defaults: the settings of data/manifest.json's
 # hac2_FourRooms entry), 200k env steps per run, 5 seeds, a greedy evaluation every 10k steps on the 20 fixed goals.
-# Target: 0.9 greedy success within 200k env steps in >= 4 of 5 seeds (benchmarks/README.md).
-#   nohup hrl-edu sweep benchmarks/speed/hac2_four_rooms_200k.yaml --out OUT --workers 1 &
-#   hrl-edu report OUT --threshold 0.9
+# The experiment hac2_four_rooms_200k (spec.yaml beside this file) judges its runs:
+#   hrl-edu run-experiment hac2_four_rooms_200k --workers 1
+#   hrl-edu report --compare hac2_four_rooms_200k
 name: hac2_four_rooms_200k
 algo: hac
 env: PointFourRooms-v0

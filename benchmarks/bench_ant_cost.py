@@ -12,7 +12,7 @@
    seconds in env.step, in acting (the levels' forward passes), in the updates, and the rest (storing,
    relabelling, Python), per 1000 env steps.
 
-Writes benchmarks/results/ant_cost_<date>.json with the command, the commit and the load averages.
+Writes data/benchmarks/ant_cost_<date>.json with the command, the commit and the load averages.
 """
 
 from __future__ import annotations
@@ -107,7 +107,7 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true")
     p.add_argument("--hac-only", action="store_true", help="only the HAC profiles (skip the env rates)")
-    p.add_argument("--out", default=str(Path(__file__).parent / "results"))
+    p.add_argument("--out", default=str(Path(__file__).resolve().parent.parent / "data" / "benchmarks"))
     args = p.parse_args(argv)
     steps = 500 if args.quick else 5000
     load0 = os.getloadavg()

@@ -210,7 +210,7 @@ def main(argv=None) -> int:
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--thread-rounds", type=int, default=4)
     p.add_argument("--skip", default="", help="comma list of sections to skip: speed, threads, dynamics")
-    p.add_argument("--out", default=str(Path(__file__).parent / "results"))
+    p.add_argument("--out", default=str(Path(__file__).resolve().parent.parent / "data" / "benchmarks"))
     args = p.parse_args(argv)
     skip = set(filter(None, args.skip.split(",")))
     bad = skip - {"speed", "threads", "dynamics"}

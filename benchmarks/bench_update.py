@@ -13,7 +13,7 @@ are warmed up on the same episodes; then rounds alternate between them (readable
 * ``discrete SAC``: one :class:`hrl_edu.sac.DiscreteSAC` update on a fixed batch (2x256, 4 options).
 
 Prints milliseconds per round (median over rounds, and the minimum) and the ratio readable / fast
-per set-up, and writes ``benchmarks/results/bench_update_<stamp>.json`` with the command and commit.
+per set-up, and writes ``data/benchmarks/bench_update_<stamp>.json`` with the command and commit.
 ``--profile`` adds a ``torch.profiler`` table of the fast path's top operators per set-up; ``--ablate`` instead
 times the fast path against itself with one piece put back the readable way (fused Adam called directly,
 foreach Polyak, in-place ReLU), rounds interleaved, to show what each piece gives.
@@ -42,7 +42,7 @@ sys.path.insert(0, str(ROOT))
 from hrl_edu import fast_update, train  # noqa: E402
 from hrl_edu.sac import DiscreteSAC, DiscreteSACConfig  # noqa: E402
 
-RESULTS = ROOT / "benchmarks" / "results"
+RESULTS = ROOT / "data" / "benchmarks"
 ANT = ({"ddpg.normalise_inputs": "true", "time_scales": "50,10", "l0_goal_horizon": "100",
         "l0_updates_per_episode": "200", "subgoal_radius": "2.0"}, {"body": "heavy", "subgoal": "xy"})
 

@@ -33,9 +33,9 @@ class InconsistentResume(ValueError):
 def git_commit(root: str | Path | None = None) -> str:
     """The commit of the hrl-edu checkout, or ``unknown``; ``-dirty+src.<hash>`` when it differs from that commit.
 
-    Dirty means a source file (``hrl_edu/``, ``benchmarks/`` but its ``results/``, ``tools/``, ``pyproject.toml``,
-    ``constraints.txt``) changed *or* is untracked: a run made with a new, uncommitted module is not clean, while
-    outputs (``data/``, run directories) never make it dirty. ``<hash>`` is the first
+    Dirty means a source file (``hrl_edu/``, ``benchmarks/``, ``tools/``, an experiment's script
+    ``experiments/*/*.py``, ``pyproject.toml``, ``constraints.txt``) changed *or* is untracked: a run made with a new, uncommitted module is not clean, while
+    outputs (``data/``, run directories, an experiment's regenerated README) never make it dirty. ``<hash>`` is the first
     12 hex digits of the SHA-256 of every ``.py`` file of the package (path and bytes), so two runs with the same
     dirty tree carry the same tag. ``root``: the checkout (default: the one this package was loaded from)."""
     import hashlib
@@ -45,7 +45,9 @@ def git_commit(root: str | Path | None = None) -> str:
         sha = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=10)
         if sha.returncode != 0:
             return "unknown"
-        source = ["--", "hrl_edu", "benchmarks", "tools", "pyproject.toml", "constraints.txt", ":!benchmarks/results"]
+        # an experiment's script (one that drives another library) is source; its spec and README are not
+        source = ["--", "hrl_edu", "benchmarks", "tools", ":(glob)experiments/**/*.py", "pyproject.toml",
+                  "constraints.txt"]
         tracked = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", *source], cwd=root,
                                  capture_output=True, text=True, timeout=10)
         untracked = subprocess.run(["git", "ls-files", "--others", "--exclude-standard", *source], cwd=root,

@@ -45,3 +45,16 @@ def test_a_changed_tracked_file_makes_it_dirty_and_untracked_data_does_not(check
     assert "dirty" not in train.git_commit(checkout)
     (checkout / "hrl_edu" / "a.py").write_text("x = 2\n")
     assert "-dirty" in train.git_commit(checkout)
+
+
+def test_an_experiments_script_is_source_and_its_readme_is_not(checkout):
+    folder = checkout / "experiments" / "ab"
+    folder.mkdir(parents=True)
+    (folder / "run_ab.py").write_text("z = 1\n")
+    (folder / "README.md").write_text("old\n")
+    _git(checkout, "add", "-A")
+    _git(checkout, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "experiment")
+    (folder / "README.md").write_text("regenerated\n")   # hrl-edu report --compare rewrites it: not source
+    assert "dirty" not in train.git_commit(checkout)
+    (folder / "run_ab.py").write_text("z = 2\n")          # the script that makes its runs: source
+    assert "-dirty" in train.git_commit(checkout)

@@ -1,11 +1,11 @@
 """hrl-edu SAC+HER against stable-baselines3 SAC + HerReplayBuffer, matched settings, in one run.
 
-    nice -n 5 python benchmarks/bench_sac_her_vs_sb3.py                  # PointReach-v0, 6000 steps x 3 seeds (4-7 min)
-    nice -n 5 python benchmarks/bench_sac_her_vs_sb3.py --env PointReach-v0 --steps 6000 --seeds 3 --eval-every 1000
-    nice -n 5 python benchmarks/bench_sac_her_vs_sb3.py --env FetchReach-v4   # 15000 steps x 3 seeds (~20 min)
-    nice -n 5 python benchmarks/bench_sac_her_vs_sb3.py --env all        # both (FetchReach only if installed)
-    python benchmarks/bench_sac_her_vs_sb3.py --quick                    # smoke check, about a minute
-    nice -n 5 python benchmarks/bench_sac_her_vs_sb3.py --profile        # where the time of one env step goes
+    nice -n 5 python experiments/sac_her_vs_sb3/bench_sac_her_vs_sb3.py                  # PointReach-v0, 6000 steps x 3 seeds (4-7 min)
+    nice -n 5 python experiments/sac_her_vs_sb3/bench_sac_her_vs_sb3.py --env PointReach-v0 --steps 6000 --seeds 3 --eval-every 1000
+    nice -n 5 python experiments/sac_her_vs_sb3/bench_sac_her_vs_sb3.py --env FetchReach-v4   # 15000 steps x 3 seeds (~20 min)
+    nice -n 5 python experiments/sac_her_vs_sb3/bench_sac_her_vs_sb3.py --env all        # both (FetchReach only if installed)
+    python experiments/sac_her_vs_sb3/bench_sac_her_vs_sb3.py --quick                    # smoke check, about a minute
+    nice -n 5 python experiments/sac_her_vs_sb3/bench_sac_her_vs_sb3.py --profile        # where the time of one env step goes
 
 Needs the ``bench`` extra (``pip install stable-baselines3``); FetchReach needs gymnasium-robotics.
 
@@ -22,7 +22,11 @@ neither library inherits the other's warm caches or allocator state; the order a
   at each evaluation, reported separately since SB3 does no such writes).
 
 Timing wrappers are installed at runtime in the worker process only (they wrap, never change, the
-library functions). Results: printed tables plus JSON and CSV under ``benchmarks/results/``.
+library functions). Results: printed tables plus JSON and CSV under ``data/sac_her_vs_sb3/``, and every run as
+an hrl-edu run directory (``config.json``, ``metrics.csv``) in ``data/sac_her_vs_sb3/<env>_<tag>_<stamp>/``, where
+the experiments ``sac_her_vs_sb3`` and ``sac_her_defaults`` judge them by the protocol (``hrl-edu report --compare
+NAME``). ``--to-runs FILE.json`` writes the run directories of an earlier invocation's JSON. ``--profile`` writes to
+``data/benchmarks/``.
 
 FetchReach-v4 with gymnasium-robotics 1.4.2 fails on mujoco >= 3.12 (``mjtJoint`` members stop comparing
 equal to numpy ints, so ``assert joint_type in (mjJNT_HINGE, mjJNT_SLIDE)`` fails in
@@ -53,8 +57,9 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
-RESULTS = ROOT / "benchmarks" / "results"
+ROOT = Path(__file__).resolve().parents[2]
+RESULTS = ROOT / "data" / "sac_her_vs_sb3"
+PROFILES = ROOT / "data" / "benchmarks"
 
 POINT = "hrl_edu/PointReach-v0"
 FETCH = "FetchReach-v4"
@@ -857,6 +862,51 @@ def _seeds(text: str) -> list[int]:
     return list(range(int(text)))
 
 
+def runs_root(out_dir: Path, json_stem: str, env_id: str, n_envs: int) -> Path:
+    """Where one invocation's runs of one env go: its JSON's name without the prefix (and the env, if it ran several)."""
+    stem = json_stem.removeprefix("sac_her_vs_sb3_")
+    return out_dir / (stem if n_envs == 1 else f"{env_id.split('/')[-1]}_{stem}")
+
+
+def write_runs(root: Path, meta: dict, runs: list[dict]) -> list[Path]:
+    """Each run as an hrl-edu run directory, ``<lib>_s<seed>/`` with ``config.json`` (the invocation's command and
+    commit, the run's settings and timing) and ``metrics.csv`` (one row per evaluation), so that
+    :mod:`hrl_edu.experiments` scores it like any sweep's run."""
+    dirty = meta.get("dirty_files")
+    commit = meta["commit"] + ("-dirty" if isinstance(dirty, list) and dirty else "")
+    out = []
+    for r in runs:
+        d = root / f"{r['lib'].replace(' ', '-')}_s{r['seed']}"
+        d.mkdir(parents=True, exist_ok=True)
+        cfg = {"library": "SB3" if r["lib"].startswith("SB3") else "hrl-edu", "arm": r["lib"], "env_id": r["env"],
+               "seed": r["seed"], "total_steps": r["steps"], "defaults": meta.get("defaults") or "matched",
+               "settings": r.get("overrides") or r.get("settings") or meta.get("matched", {}),
+               "command": meta["command"], "commit": commit, "date": meta["date"],
+               "timing": {k: r[k] for k in ("train_s", "eval_s", "io_s", "wall_s", "setup_s", "peak_rss_mb",
+                                            "load_before", "load_after") if k in r}}
+        (d / "config.json").write_text(json.dumps(cfg, indent=2, default=str) + "\n")
+        with (d / "metrics.csv").open("w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["env_steps", "eval_success_rate", "eval_return", "train_s"])
+            for row in r["rows"]:
+                w.writerow([row["env_steps"], row["success"], row["return"], round(row["train_s"], 3)])
+        out.append(d)
+    return out
+
+
+def to_runs(paths: list[str], out_dir: Path) -> list[Path]:
+    """The run directories of earlier invocations, from their JSON (which keeps every evaluation of every run)."""
+    roots = []
+    for path in map(Path, paths):
+        data = json.loads(path.read_text())
+        envs = sorted({r["env"] for r in data["runs"]})
+        for env_id in envs:
+            root = runs_root(out_dir, path.stem, env_id, len(envs))
+            write_runs(root, data, [r for r in data["runs"] if r["env"] == env_id])
+            roots.append(root)
+    return roots
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--env", default="PointReach-v0",
@@ -885,8 +935,15 @@ def main(argv=None) -> int:
     p.add_argument("--profile", action="store_true", help="only profile one env step of each library (no comparison)")
     p.add_argument("--profile-steps", type=int, default=2000, help="learning-phase env steps profiled")
     p.add_argument("--no-fetch-patch", action="store_true", help="do not patch gymnasium-robotics at runtime")
-    p.add_argument("--out", default=str(RESULTS), help="directory for the JSON and CSV results")
+    p.add_argument("--out", default=None, help="directory for the JSON and CSV results and the run directories "
+                   "(default data/sac_her_vs_sb3; with --profile, data/benchmarks)")
+    p.add_argument("--to-runs", nargs="+", metavar="JSON",
+                   help="train nothing: write the run directories of these earlier invocations' JSON into --out")
     a = p.parse_args(argv)
+    if a.to_runs:
+        for root in to_runs(a.to_runs, Path(a.out or RESULTS)):
+            print(f"wrote {_rel(str(root))}/")
+        return 0
 
     MATCHED["hidden"] = tuple(int(x) for x in a.hidden.split(","))
     MATCHED["sb3_inputs"] = a.sb3_inputs
@@ -951,7 +1008,7 @@ def main(argv=None) -> int:
     print(f"commit {commit}{' (working tree has changes: ' + ', '.join(meta['dirty_files']) + ')' if dirty not in ('', 'unknown') else ''}")
     print(f"date {meta['date']}, load average {meta['load_avg_start']} on {meta['cpus']} cpus, nice {meta['nice']}")
     print(f"versions {meta['versions']}", flush=True)
-    out_dir = Path(a.out)
+    out_dir = Path(a.out or (PROFILES if a.profile else RESULTS))
     out_dir.mkdir(parents=True, exist_ok=True)
     stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
 
@@ -1064,6 +1121,10 @@ def main(argv=None) -> int:
                             round(row["train_s"], 3), r["steps"], round(r["train_s"], 3), round(r["eval_s"], 3),
                             round(r["io_s"], 3), round(r["wall_s"], 3), round(r["steps"] / r["train_s"], 1),
                             r["load_before"][0], r["load_after"][0], round(r["peak_rss_mb"], 1)])
+    for env_id in envs:  # the runs, as run directories the experiments read
+        root = runs_root(out_dir, jpath.stem, env_id, len(envs))
+        write_runs(root, meta, [r for r in all_runs if r["env"] == env_id])
+        print(f"wrote {_rel(str(root))}/ (one run directory per run)")
     for pth in partials:  # the full results are written
         pth.unlink(missing_ok=True)
     for pth in (jpath, cpath):

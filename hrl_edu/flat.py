@@ -35,7 +35,7 @@ class OffPolicyConfig:
     """Transitions per gradient step."""
     learning_starts: int = 1_000
     """Env steps of uniform random actions before the first update. Kept at 1000 (HSAC's ``learning_starts``)
-    rather than SB3's 100, which decided nothing on FetchReach-v4 (the A/B is in benchmarks/README.md)."""
+    rather than SB3's 100, which decided nothing on FetchReach-v4 (experiment ``sac_her_defaults``)."""
     train_freq: int = 1
     """Do ``gradient_steps`` updates every this many env steps."""
     gradient_steps: int = 1
@@ -192,7 +192,8 @@ class FlatAgent:
 
 
 #: What ``hrl-edu train sac-her`` / ``sac`` change in :class:`~hrl_edu.sac.SACConfig` (HSAC's sub-controllers too).
-#: Chosen from the A/B of ``benchmarks/bench_sac_her_vs_sb3.py`` (its numbers are in benchmarks/README.md):
+#: Chosen from the A/Bs of ``experiments/sac_her_vs_sb3/bench_sac_her_vs_sb3.py`` (experiments ``sac_her_defaults``
+#: and ``sac_her_vs_sb3``; the speeds are in benchmarks/README.md):
 #: - ``hidden=(64, 64)``, for wall time: the HER paper's 256,256,256 learns in fewer env steps but not in less
 #:   time (``--set hidden=256,256,256`` for sample efficiency);
 #: - ``final_init=None`` (PyTorch's init, as SB3): the small init of the DDPG paper lags far behind on FetchReach.

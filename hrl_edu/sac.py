@@ -86,8 +86,8 @@ class SACConfig:
 
     hidden: tuple[int, ...] = (256, 256, 256)
     """Hidden layer widths of the actor and of each critic. The field's default is Scilab-RL's; flat ``sac-her`` /
-    ``sac`` and HSAC's sub-controllers use 64,64 (:data:`hrl_edu.flat.FLAT_SAC`: faster in wall time; the A/B is in
-    benchmarks/README.md)."""
+    ``sac`` and HSAC's sub-controllers use 64,64 (:data:`hrl_edu.flat.FLAT_SAC`: faster in wall time; the A/B is experiment
+    ``sac_her_defaults``)."""
     lr: float = 1e-3
     """Adam learning rate of the actor, the critics and log_alpha."""
     gamma: float = 0.95
@@ -122,7 +122,7 @@ class SACConfig:
     """Last layers of the actor and critics start at U(-final_init, final_init); ``None`` keeps PyTorch's
     default for a Linear layer, U(+-1/sqrt(fan_in)) (SB3's init). The field's default is the DDPG paper's small
     init, which the bounded critics of HAC's levels start from; flat ``sac-her`` / ``sac`` and HSAC's
-    sub-controllers use ``None`` (:data:`hrl_edu.flat.FLAT_SAC`; the A/B is in benchmarks/README.md)."""
+    sub-controllers use ``None`` (:data:`hrl_edu.flat.FLAT_SAC`; the A/B is experiment ``sac_her_defaults``)."""
     fast_update: bool = True
     """Run :class:`hrl_edu.fast_update.FastSAC`: the readable :meth:`SAC.update`'s operations, in its order,
     without the per-operation overhead around them (module calls, ``requires_grad_`` toggles, the optimiser's

@@ -39,7 +39,7 @@ ENTRIES = {
     "sac_PointReach": ("sac", "PointReach-v0", 6000, (0, 1, 2), POINT),
     "ddpg-her_PointReach": ("ddpg-her", "PointReach-v0", 6000, (0, 1, 2), {**POINT, "hidden": "64,64,64"}),
     "ddpg_PointReach": ("ddpg", "PointReach-v0", 6000, (0, 1, 2), {**POINT, "hidden": "64,64,64"}),
-    # hierarchies on PointFourRooms (benchmarks/bench_hac.py reads these)
+    # hierarchies on PointFourRooms (experiment hac_four_rooms judges these)
     "hac2_FourRooms": ("hac", "PointFourRooms-v0", FOURROOMS_STEPS, (0, 1, 2, 3, 4), {"levels": "2", **FOURROOMS}),
     "hac3_FourRooms": ("hac", "PointFourRooms-v0", FOURROOMS_STEPS, (0, 1, 2, 3, 4), {"levels": "3", **FOURROOMS}),
     "hac2-notest_FourRooms": ("hac", "PointFourRooms-v0", FOURROOMS_STEPS, (0, 1, 2),

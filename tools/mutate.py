@@ -1,9 +1,9 @@
-"""Mutation testing of the maths modules with mutmut, and the report of its last result (docs/mutation.md).
+"""Mutation testing of the maths modules with mutmut (the last result, written up: data/benchmarks/mutation.md).
 
     python tools/mutate.py                                # every module of MODULES, against the fast tests
     python tools/mutate.py --modules shaping her          # some of them
     python tools/mutate.py --modules shaping --tests tests/test_curriculum_shaping.py   # against some tests
-    python tools/mutate.py --report-only                  # rewrite docs/mutation.md from the last results
+    python tools/mutate.py --report-only                  # print the last results' table
 
 mutmut reads its settings from ``[tool.mutmut]`` of the pyproject.toml in the directory it runs in. So that a run
 can name its modules and tests without editing the project's file, it runs in ``build/mutate``: links to the

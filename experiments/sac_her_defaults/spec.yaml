@@ -36,4 +36,4 @@ protocol:
     - [fetch_torch_init_w256x3, fetch_torch_init]
 notes: The variants ran in the same invocations as experiment sac_her_vs_sb3's matched runs (its README has the
   commands), each seed's runs one after the other. The 256,256,256 networks cost about 4-5x the time per env step
-  (benchmarks/README.md has the speeds); `hrl_edu.train.FLAT_SAC` holds the defaults chosen and their reasons.
+  (benchmarks/README.md has the speeds); `hrl_edu.flat.FLAT_SAC` holds the defaults chosen and their reasons.

@@ -1,6 +1,7 @@
 name: hac2_four_rooms_200k
 question: Does 2-level HAC with HAC's defaults (the papers' schedule of 40 updates of 1024 per level per episode)
   hold greedy success >= 0.9 on PointFourRooms-v0 in 4 of 5 seeds at 200k env steps?
+tutorial: "03"
 regime: HAC's own task and schedule at the target's budget; experiment hac_four_rooms has the same settings at 60k
   env steps.
 sweeps:

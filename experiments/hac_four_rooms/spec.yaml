@@ -1,6 +1,7 @@
 name: hac_four_rooms
 question: On PointFourRooms-v0 at 60k env steps (HAC's defaults, the papers' schedule), does a third level help
   2-level HAC, does HAC need its subgoal testing, and does 2-level HAC beat flat SAC+HER at the same budget?
+tutorial: "03"
 regime: The reference runs of data/manifest.json (tools/make_data.py), 5 seeds of each HAC with levels, 3 without
   subgoal testing and 2 of flat SAC+HER (about 3x HAC's wall time per env step); the arms with fewer than 5 seeds
   cannot reach a verdict.

@@ -2,7 +2,6 @@ name: sac_her_defaults
 question: Which defaults should flat SAC+HER have - PyTorch's last-layer init or U(+-3e-3), learning starts 100 or
   1000, hidden 256,256,256 or 64,64 - judged on PointReach-v0 (4k env steps) and FetchReach-v4 (15k), each change
   against the set-up it changes?
-tutorial: "02"
 regime: The base is the matched set-up of experiment sac_her_vs_sb3 (64,64, learning starts 1000, last layers at
   U(+-3e-3) as the default was then); each variant changes one thing, the fetch_torch_init_* arms on top of
   PyTorch's init. On PointReach the last 3 of its 4 evaluations include the climb, so there both endpoints measure

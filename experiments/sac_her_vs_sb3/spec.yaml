@@ -2,7 +2,6 @@ name: sac_her_vs_sb3
 question: Does hrl-edu's SAC+HER learn PointReach-v0 and FetchReach-v4 as Stable-Baselines3's SAC with its
   HerReplayBuffer does, at matched settings (64,64 networks, the same batch, learning starts, learning rate, gamma,
   HER) and with each library at its own defaults?
-tutorial: "02"
 regime: Both libraries learn each task within its budget (PointReach 4k, FetchReach 15k env steps) and neither
   sits at the ceiling over the last 3 evaluations, which on PointReach's 4 evaluations include the climb, so both
   endpoints measure how soon a library learns. The matched hrl-edu runs of 2026-12-18 before commit 7880fd5 started their last layers at

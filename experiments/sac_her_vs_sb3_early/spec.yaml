@@ -1,7 +1,6 @@
 name: sac_her_vs_sb3_early
 question: Before the fast update and the change of the last-layer init, did hrl-edu's SAC+HER (64,64, last layers
   at U(+-3e-3)) learn PointReach-v0 and FetchReach-v4 as Stable-Baselines3's did at matched settings (3 seeds)?
-tutorial: "02"
 regime: 3 seeds per arm, below the 5 a verdict needs; kept because these runs found the FetchReach gap that
   experiment sac_her_defaults traces to the last-layer init.
 sweeps:

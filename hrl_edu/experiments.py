@@ -13,7 +13,7 @@ An experiment is ``experiments/<name>/spec.yaml``::
     sweeps:                                 # one or more sweeps, each trained into its own data directory
       main: {spec: sweep.yaml, runs: data/seed_tasks/causal_curiosity}   # a sweep spec file of this folder ...
       hac: {runs: data/causal_regime/causal2, from: causal_regime}         # ... or another experiment's runs,
-      old: {runs: data/x/runs, made_by: "python benchmarks/x.py ..."}      # ... or runs a script made
+      old: {runs: data/x/runs, made_by: "python experiments/x/run_x.py ..."}   # ... or runs a script made
     arms:                                   # optional names: arm -> sweep/run name without its _s<seed>
       surprise: main/curiosity.signal=surprise           # (or a list of them: one arm's seeds from two sweeps)
     instruments: [l1_subgoal_success]       # optional: metrics.csv columns shown per arm (mean of the last evaluations)

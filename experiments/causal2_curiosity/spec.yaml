@@ -14,6 +14,14 @@ arms:
   surprise_window: main/surprise_window
   matched_window: main/matched_window
   shuffled_window: main/shuffled_window
+notes: "CHAC's min-max range freezes once a level's buffer has been filled, while the forward model is still young
+  and its errors large; later errors sit far below that maximum, so r_c = (e - e_min) / (e_max - e_min) - 1 is -1 in
+  practically every batch at the end (the instruments: the 10% and 90% quantiles of r_c are both -1.00 at level 0 in
+  every seed). The reward the levels learn from is then r = 0.5 r_e - 0.5: -1 on a step that misses, as for HAC, but
+  -0.5 instead of 0 on the step that reaches the goal, so a success is worth half as much against a miss. Level 0
+  reaches the top level's subgoals as often as under HAC (l1_subgoal_success 0.77-0.82 against 0.74-0.82), so the
+  loss is in what the levels learn about reaching the goal, a candidate reason this sweep does not test on its own.
+  Seeds of one arm may come from different commits of the same code path; each run's config.json names its commit."
 instruments: [l0_curiosity_p10, l0_curiosity_p90, l1_curiosity_p10, l1_curiosity_p90, l1_subgoal_success]
 protocol:
   metric: eval_success_rate

@@ -51,8 +51,9 @@ test-browser: $(STAMP)
 test-fast: $(STAMP)
 	HRL_EDU_BUDGET=smoke $(BIN)/python -m pytest -m "not slow" --ignore=tests/test_notebooks.py
 
-## mutate: mutation testing (mutmut) of the maths modules against the fast tests, one process: hours (README,
-## docs/mutation.md). MUTATE_ARGS="--modules shaping her --tests tests/test_x.py" narrows it. Not part of `make test`.
+## mutate: mutation testing (mutmut) of the maths modules against the fast tests, one process: tens of hours (README,
+## benchmarks/results/mutation.md). MUTATE_ARGS="--modules her --tests tests/test_x.py" narrows it; --report-only
+## rewrites the report from benchmarks/results/mutation.json. Not part of `make test`.
 MUTATE_ARGS ?=
 mutate: $(STAMP)
 	$(BIN)/python tools/mutate.py $(MUTATE_ARGS)

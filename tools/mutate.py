@@ -1,18 +1,33 @@
-"""Mutation testing of the maths modules with mutmut, and the report of its last result (docs/mutation.md).
+"""Mutation testing of the maths modules with mutmut, and the report of its results.
 
     python tools/mutate.py                                # every module of MODULES, against the fast tests
     python tools/mutate.py --modules shaping her          # some of them
-    python tools/mutate.py --modules shaping --tests tests/test_curriculum_shaping.py   # against some tests
-    python tools/mutate.py --report-only                  # rewrite docs/mutation.md from the last results
+    python tools/mutate.py --modules her --tests tests/test_replay_her.py   # against some tests
+    python tools/mutate.py --survivors --modules her      # the diff of each surviving mutant, to judge it
+    python tools/mutate.py --verify tests/test_her_direct.py --modules her   # which survivors new tests kill
+    python tools/mutate.py --report-only                  # rewrite the report from the record
 
 mutmut reads its settings from ``[tool.mutmut]`` of the pyproject.toml in the directory it runs in. So that a run
 can name its modules and tests without editing the project's file, it runs in ``build/mutate``: links to the
 project's folders and a pyproject.toml whose ``[tool.mutmut]`` is the project's, with ``only_mutate`` and the test
-selection of this run. mutmut keeps its results there (``build/mutate/mutants``) and tries each mutant once, so a
-stopped run continues where it stopped; ``--fresh`` starts over.
+selection of this run. Each set of modules has a directory of its own (``build/mutate/her``, ``build/mutate/all``),
+since mutmut starts over when the test selection changes; mutmut keeps its results there (``mutants/``) and tries
+each mutant once, so a stopped run continues where it stopped; ``--fresh`` starts over.
 
 Each mutant runs only the tests that executed its function in mutmut's first (stats) run, on ``--max-children``
 processes (default 1: the machines are shared).
+
+After a run, each module's counts, its tests, the wall time and the load average during the run go into
+``benchmarks/results/mutation.json`` (the record, committed), and ``benchmarks/results/mutation.md`` is written
+from it. Every surviving mutant has a one-line verdict in the record (``"survivors"``): ``equivalent: <why the
+value cannot change>`` or ``killed by <test id>`` (a test added after the run, seen to fail with the mutant
+applied); a new survivor starts as ``not judged yet``. A mutant no selected test reached (mutmut's ``no tests``)
+counts as a survivor.
+
+``--verify TESTS`` checks tests written after a run against its survivors without a new mutmut run (a new test
+selection would make mutmut start the module over): in one process inside the run's ``mutants/`` it runs the
+tests once with no mutant (they must pass), then once with each surviving mutant active (mutmut's trampoline
+switch), and records ``killed by <first failing test>`` for every survivor a test fails with.
 """
 
 from __future__ import annotations
@@ -23,26 +38,39 @@ import os
 import shutil
 import subprocess
 import sys
+import threading
 import time
 from collections import Counter
+from datetime import datetime, timezone
 from pathlib import Path
 
 import tomllib
 
 ROOT = Path(__file__).resolve().parent.parent
-WORK = ROOT / "build" / "mutate"
+WORK_ROOT = ROOT / "build" / "mutate"
+RECORD = ROOT / "benchmarks" / "results" / "mutation.json"
+REPORT = ROOT / "benchmarks" / "results" / "mutation.md"
 #: the maths modules (hrl_edu/NAME.py)
 MODULES = ["her", "hac", "ddpg", "sac", "nets", "fast_update", "shaping", "curriculum", "curiosity",
            "regularisation", "rchac", "report", "envs/adapter", "diagnostics", "exercises"]
 #: what mutmut's statuses mean here
 KILLED = {"killed", "caught by type check", "timeout", "segfault"}
+SURVIVED = {"survived", "no tests"}
+UNJUDGED = "not judged yet"
 
 
-def _stage(modules: list[str], tests: list[str]) -> None:
-    WORK.mkdir(parents=True, exist_ok=True)
+def workdir(modules: list[str]) -> Path:
+    """The run's directory: one per set of modules."""
+    if sorted(modules) == sorted(MODULES):
+        return WORK_ROOT / "all"
+    return WORK_ROOT / "+".join(m.replace("/", ".") for m in modules)
+
+
+def _stage(work: Path, modules: list[str], tests: list[str]) -> None:
+    work.mkdir(parents=True, exist_ok=True)
     for name in ("hrl_edu", "tests", "data", "experiments", "tutorials", "tools", "docs", "benchmarks",
                  "README.md", "constraints.txt", "Makefile"):
-        link = WORK / name
+        link = work / name
         if not link.exists():
             link.symlink_to(ROOT / name)
     with open(ROOT / "pyproject.toml", "rb") as f:
@@ -50,39 +78,263 @@ def _stage(modules: list[str], tests: list[str]) -> None:
     cfg["only_mutate"] = [f"hrl_edu/{m}.py" for m in modules]
     cfg["pytest_add_cli_args_test_selection"] = tests
     lines = ["[tool.mutmut]"] + [f"{k} = {json.dumps(v)}" for k, v in cfg.items()]
-    (WORK / "pyproject.toml").write_text("\n".join(lines) + "\n")
+    (work / "pyproject.toml").write_text("\n".join(lines) + "\n")
 
 
-def results() -> dict[str, dict[str, str]]:
+def results(work: Path) -> dict[str, dict[str, str]]:
     """{module: {mutant name: status}} from the last run's files."""
-    sys.path.insert(0, str(WORK))
+    sys.path.insert(0, str(work))
     from mutmut.stats import status_by_exit_code
 
     out: dict[str, dict[str, str]] = {}
-    for meta in sorted((WORK / "mutants" / "hrl_edu").rglob("*.py.meta")):
-        module = meta.relative_to(WORK / "mutants" / "hrl_edu").as_posix()[: -len(".py.meta")]
+    for meta in sorted((work / "mutants" / "hrl_edu").rglob("*.py.meta")):
+        module = meta.relative_to(work / "mutants" / "hrl_edu").as_posix()[: -len(".py.meta")]
         codes = json.loads(meta.read_text())["exit_code_by_key"]
         out[module] = {k: status_by_exit_code[v] for k, v in codes.items()}
     return out
 
 
-def diff(mutant: str) -> str:
+def diff(work: Path, mutant: str) -> str:
     """The mutant's diff (``mutmut show``)."""
-    res = subprocess.run([sys.executable, "-m", "mutmut", "show", mutant], cwd=WORK, capture_output=True, text=True)
+    res = subprocess.run([sys.executable, "-m", "mutmut", "show", mutant], cwd=work, capture_output=True, text=True)
     return res.stdout
 
 
-def summary_table(res: dict[str, dict[str, str]]) -> str:
-    rows = ["| module | mutants | killed | survived | not run (no test reached it / not yet) | score |",
-            "| --- | ---: | ---: | ---: | ---: | ---: |"]
-    for module, statuses in res.items():
-        c = Counter(statuses.values())
-        killed = sum(c[s] for s in KILLED)
-        tried = killed + c["survived"]
-        score = f"{killed / tried:.0%}" if tried else "-"
-        rows.append(f"| {module} | {len(statuses)} | {killed} | {c['survived']} | "
-                    f"{len(statuses) - tried} | {score} |")
+class LoadSampler:
+    """The 1-minute load average, sampled every ``every`` seconds while a run lasts."""
+
+    def __init__(self, every: float = 30.0):
+        self.every, self.samples, self._stop = every, [os.getloadavg()[0]], threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    def _run(self) -> None:
+        while not self._stop.wait(self.every):
+            self.samples.append(os.getloadavg()[0])
+
+    def __enter__(self):
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        self._thread.join()
+        self.samples.append(os.getloadavg()[0])
+
+
+# ------------------------------------------------------------------------------------- verifying new tests
+def _verify_worker(work: Path, names: list[str], tests: list[str]) -> int:
+    """Inside the run's mutants/: the tests with no mutant, then with each mutant; one JSON line per mutant."""
+    import signal
+
+    import pytest
+    from mutmut.mutation.trampoline import set_mutant_under_test
+
+    class Failures:
+        def __init__(self):
+            self.failed: list[str] = []
+
+        def pytest_runtest_logreport(self, report):
+            if report.failed:
+                self.failed.append(report.nodeid)
+
+    def alarm(signum, frame):
+        raise TimeoutError("the mutant ran for over 120 s")
+
+    signal.signal(signal.SIGALRM, alarm)
+    args = ["-q", "-x", "-p", "no:randomly", "-p", "no:cacheprovider", "--no-header", "-o", "addopts=", *tests]
+
+    def run() -> list[str]:
+        f = Failures()
+        signal.alarm(120)
+        try:
+            code = pytest.main(args, plugins=[f])
+        except TimeoutError as exc:
+            return [str(exc)]
+        finally:
+            signal.alarm(0)
+        return f.failed or ([f"pytest exit code {int(code)}"] if code != 0 else [])
+
+    import hrl_edu
+
+    if not Path(hrl_edu.__file__).resolve().is_relative_to(work / "mutants"):
+        raise SystemExit(f"hrl_edu imported from {hrl_edu.__file__}, not from the mutants")
+    set_mutant_under_test("")
+    clean = run()
+    if clean:
+        print(json.dumps({"mutant": "", "failed": clean}), flush=True)
+        return 1
+    for name in names:
+        set_mutant_under_test(name)
+        print(json.dumps({"mutant": name, "failed": run()}), flush=True)
+    set_mutant_under_test("")
+    return 0
+
+
+def verify(work: Path, record: dict, modules: list[str], tests: list[str]) -> None:
+    """Run ``tests`` against every survivor of ``modules`` and record the ones they kill."""
+    res = results(work)
+    names = [k for m in modules for k, s in res.get(m, {}).items() if s in SURVIVED]
+    for t in tests:  # the tests as they are now, where the mutants import from
+        src = ROOT / t.split("::")[0]
+        dest = work / "mutants" / src.relative_to(ROOT)
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(src, dest)
+    env = {**os.environ, "HRL_EDU_BUDGET": "smoke", "PYTHONPATH": str(work / "mutants")}
+    proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--verify-worker", *tests, "--modules", *modules, "--names",
+                           *names], cwd=work / "mutants", env=env, capture_output=True, text=True, check=False)
+    found = {}
+    for line in proc.stdout.splitlines():
+        if line.startswith("{"):
+            item = json.loads(line)
+            found[item["mutant"]] = item["failed"]
+    if "" in found or proc.returncode:
+        raise SystemExit(f"the tests do not pass without a mutant, or the check failed:\n{proc.stdout[-3000:]}"
+                         f"\n{proc.stderr[-3000:]}")
+    for module in modules:
+        survivors = record["modules"].get(module, {}).get("survivors", {})
+        for name, failed in found.items():
+            short = name.rsplit(".", 1)[-1]
+            if short not in survivors or not name.startswith(f"hrl_edu.{module.replace('/', '.')}."):
+                continue
+            if failed:
+                survivors[short] = f"killed by {failed[0]} (seen to fail with the mutant active)"
+            elif survivors[short].startswith("killed by"):
+                survivors[short] = UNJUDGED
+            print(f"{short}: {'killed by ' + failed[0] if failed else 'survives'}")
+
+
+# ------------------------------------------------------------------------------------- the record
+def load_record() -> dict:
+    return json.loads(RECORD.read_text()) if RECORD.exists() else {"modules": {}, "notes": []}
+
+
+def save_record(record: dict) -> None:
+    RECORD.write_text(json.dumps(record, indent=1, ensure_ascii=False) + "\n")
+
+
+def record_module(record: dict, module: str, statuses: dict[str, str], tests: list[str],
+                  session: dict | None) -> None:
+    """Put a module's latest statuses into the record; keep the verdicts of the mutants that still survive."""
+    entry = record["modules"].setdefault(module, {})
+    old = entry.get("survivors", {})
+    short = {k: k.rsplit(".", 1)[-1] for k in statuses}  # hrl_edu.her.x_relabel__mutmut_3 -> x_relabel__mutmut_3
+    c = Counter(statuses.values())
+    entry.update({
+        "tests": tests,
+        "mutants": len(statuses),
+        "killed": sum(c[s] for s in KILLED),
+        "survived": c["survived"],
+        "no_tests": c["no tests"],
+        "not_run": len(statuses) - sum(c[s] for s in KILLED | SURVIVED),
+        "survivors": {short[k]: old.get(short[k], UNJUDGED) for k, s in sorted(statuses.items(), key=_natural)
+                      if s in SURVIVED},
+    })
+    if session is not None:
+        entry.setdefault("sessions", []).append(session)
+
+
+def _natural(item):
+    name = item[0]
+    head, _, num = name.rpartition("_")
+    return (head, int(num) if num.isdigit() else 0)
+
+
+def counts(entry: dict) -> dict:
+    """tried, killed now (with the tests added after the run), survivors left and the scores."""
+    survivors = entry.get("survivors", {})
+    tried = entry["killed"] + entry["survived"] + entry.get("no_tests", 0)
+    later = sum(v.startswith("killed by") for v in survivors.values())
+    left = len(survivors) - later
+    return {"tried": tried, "later": later, "left": left,
+            "equivalent": sum(v.startswith("equivalent") for v in survivors.values()),
+            "unjudged": sum(v == UNJUDGED for v in survivors.values()),
+            "score_run": entry["killed"] / tried if tried else None,
+            "score_now": (entry["killed"] + later) / tried if tried else None}
+
+
+def _pct(x) -> str:
+    return "-" if x is None else f"{x:.0%}"
+
+
+def _minutes(s: float) -> str:
+    return f"{s / 60:.0f} min" if s >= 90 else f"{s:.0f} s"
+
+
+def summary_table(record: dict) -> str:
+    rows = ["| module | mutants | tried | killed | survived | killed by the tests added since | left (of tried) "
+            "| score as run | score now | wall time | load average |",
+            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    for module in [m for m in MODULES if m in record["modules"]]:
+        e = record["modules"][module]
+        k = counts(e)
+        sessions = e.get("sessions", [])
+        wall = _minutes(sum(s["wall_s"] for s in sessions)) if sessions else "-"
+        loads = [x for s in sessions for x in (s["load_min"], s["load_max"])]
+        load = f"{min(loads):.1f}-{max(loads):.1f}" if loads else "-"
+        left = f"{k['left']} ({k['left'] / k['tried']:.0%})" if k["tried"] else "-"
+        rows.append(f"| {module} | {e['mutants']} | {k['tried']} | {e['killed']} | "
+                    f"{e['survived'] + e.get('no_tests', 0)} | {k['later']} | {left} | {_pct(k['score_run'])} | "
+                    f"{_pct(k['score_now'])} | {wall} | {load} |")
     return "\n".join(rows)
+
+
+def render(record: dict) -> str:
+    import mutmut
+
+    run = [m for m in MODULES if m in record["modules"]]
+    missing = [m for m in MODULES if m not in run]
+    out = ["# Mutation testing: the results of `make mutate`", "",
+           f"mutmut {getattr(mutmut, '__version__', '3')} (`tools/mutate.py`, one process), written by "
+           "`python tools/mutate.py --report-only` from `benchmarks/results/mutation.json`. "
+           f"Modules run: {', '.join(f'`{m}`' for m in run) or 'none'}. "
+           f"**Not run: {', '.join(f'`{m}`' for m in missing) or 'none'}.**", "",
+           "\"tried\" counts the mutants mutmut checked (a mutant no selected test reaches counts as survived); "
+           "\"left\" is the survivors that no test kills now, i.e. the equivalent ones (and any not judged yet). "
+           "Wall time is mutmut's, stats and clean runs included; the load average is the 1-minute one, sampled "
+           "every 30 s, on a 2-core machine.", "",
+           summary_table(record), ""]
+    for module in run:
+        e = record["modules"][module]
+        k = counts(e)
+        out += [f"## {module}", "", f"Tests: {' '.join(f'`{t}`' for t in e.get('tests', [])) or 'the fast tests'}.",
+                ""]
+        if e.get("not_run"):
+            out += [f"{e['not_run']} of its {e['mutants']} mutants were not run (the run was stopped).", ""]
+        for s in e.get("sessions", []):
+            out.append(f"- run of {s['date']}: {_minutes(s['wall_s'])}, load average {s['load_min']:.1f}-"
+                       f"{s['load_max']:.1f}" + (f"; {s['note']}" if s.get("note") else ""))
+        if e.get("sessions"):
+            out.append("")
+        if not e.get("survivors"):
+            out += ["No mutant survived.", ""]
+            continue
+        out += [f"Surviving mutants ({len(e['survivors'])}; {k['later']} killed by tests added since, "
+                f"{k['equivalent']} equivalent" + (f", {k['unjudged']} not judged yet" if k["unjudged"] else "")
+                + "), one line per verdict:", ""]
+        by_verdict: dict[str, list[str]] = {}
+        for name, verdict in e["survivors"].items():
+            by_verdict.setdefault(verdict, []).append(name)
+        for verdict, names in by_verdict.items():
+            out.append(f"- {_names(names)}: {verdict}")
+        out.append("")
+    if record.get("notes"):
+        out += ["## Cost, and what the whole run would take", ""] + [f"- {n}" for n in record["notes"]] + [""]
+    return "\n".join(out)
+
+
+def _names(names: list[str]) -> str:
+    """``x_f__mutmut_3``, ``x_f__mutmut_5`` -> ``x_f__mutmut_{3,5}``."""
+    by_function: dict[str, list[str]] = {}
+    for n in names:
+        head, _, num = n.rpartition("__mutmut_")
+        by_function.setdefault(head, []).append(num)
+    return ", ".join(f"`{head}__mutmut_{nums[0]}`" if len(nums) == 1 else f"`{head}__mutmut_{{{','.join(nums)}}}`"
+                     for head, nums in by_function.items())
+
+
+def write_report(record: dict) -> None:
+    REPORT.write_text(render(record))
+    print(f"wrote {REPORT.relative_to(ROOT)}")
 
 
 def main(argv=None) -> int:
@@ -91,22 +343,55 @@ def main(argv=None) -> int:
     ap.add_argument("--tests", nargs="*", default=[], help="test files or ids (default: the fast tests)")
     ap.add_argument("--max-children", type=int, default=1)
     ap.add_argument("--fresh", action="store_true", help="forget the last results")
-    ap.add_argument("--report-only", action="store_true", help="print the last results' table only")
+    ap.add_argument("--report-only", action="store_true", help="rewrite the report from the record, run nothing")
+    ap.add_argument("--record-only", action="store_true",
+                    help="take the last results of --modules into the record (no timing), run nothing")
+    ap.add_argument("--survivors", action="store_true", help="print each surviving mutant's diff, run nothing")
+    ap.add_argument("--verify", nargs="+", metavar="TEST", help="record which survivors of --modules these tests kill")
+    ap.add_argument("--verify-worker", nargs="+", help=argparse.SUPPRESS)
+    ap.add_argument("--names", nargs="*", default=[], help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    if args.verify_worker:
+        return _verify_worker(workdir(args.modules), args.names, args.verify_worker)
     unknown = [m for m in args.modules if m not in MODULES]
     if unknown:
         ap.error(f"unknown module(s) {unknown}; allowed: {' '.join(MODULES)}")
-    if not args.report_only:
-        if args.fresh:
-            shutil.rmtree(WORK / "mutants", ignore_errors=True)
-        _stage(args.modules, args.tests)
-        env = {**os.environ, "HRL_EDU_BUDGET": "smoke", "PYTHONPATH": ""}
-        start = time.time()
-        names = [f"hrl_edu.{m.replace('/', '.')}.*" for m in args.modules]
-        subprocess.run([sys.executable, "-m", "mutmut", "run", "--max-children", str(args.max_children), *names],
-                       cwd=WORK, env=env, check=False)
-        print(f"mutmut: {time.time() - start:.0f} s for {' '.join(args.modules)}")
-    print(summary_table({m: s for m, s in results().items() if m in args.modules}))
+    record = load_record()
+    work = workdir(args.modules)
+    if args.survivors:
+        for module in args.modules:
+            for name, status in results(work).get(module, {}).items():
+                if status in SURVIVED:
+                    print(diff(work, name))
+        return 0
+    if args.verify:
+        verify(work, record, args.modules, args.verify)
+        save_record(record)
+    elif not args.report_only:
+        session = None
+        if not args.record_only:
+            if args.fresh:
+                shutil.rmtree(work / "mutants", ignore_errors=True)
+            _stage(work, args.modules, args.tests)
+            env = {**os.environ, "HRL_EDU_BUDGET": "smoke", "PYTHONPATH": ""}
+            start = time.time()
+            names = [f"hrl_edu.{m.replace('/', '.')}.*" for m in args.modules]
+            with LoadSampler() as load:
+                subprocess.run([sys.executable, "-m", "mutmut", "run", "--max-children", str(args.max_children),
+                                *names], cwd=work, env=env, check=False)
+            wall = time.time() - start
+            print(f"mutmut: {wall:.0f} s for {' '.join(args.modules)}")
+            session = {"date": datetime.now(timezone.utc).strftime("%Y-%m-%d"), "wall_s": round(wall),
+                       "load_min": round(min(load.samples), 1), "load_max": round(max(load.samples), 1)}
+            if len(args.modules) > 1:
+                session["note"] = f"one run for {' '.join(args.modules)}"
+        res = results(work)
+        for module in args.modules:
+            if module in res:
+                record_module(record, module, res[module], args.tests, session)
+        save_record(record)
+    print(summary_table(record))
+    write_report(record)
     return 0
 
 

@@ -141,7 +141,8 @@ def _verify_worker(work: Path, names: list[str], tests: list[str]) -> int:
         raise TimeoutError("the mutant ran for over 120 s")
 
     signal.signal(signal.SIGALRM, alarm)
-    args = ["-q", "-x", "-p", "no:randomly", "-p", "no:cacheprovider", "--no-header", "-o", "addopts=", *tests]
+    args = ["-q", "-x", "-p", "no:randomly", "-p", "no:cacheprovider", "--no-header", "--rootdir", ".",
+            "-o", "addopts=", *tests]
 
     def run() -> list[str]:
         f = Failures()
@@ -197,7 +198,8 @@ def verify(work: Path, record: dict, modules: list[str], tests: list[str]) -> No
             if short not in survivors or not name.startswith(f"hrl_edu.{module.replace('/', '.')}."):
                 continue
             if failed:
-                survivors[short] = f"killed by {failed[0]} (seen to fail with the mutant active)"
+                test = "tests/" + failed[0].split("tests/", 1)[-1] if "tests/" in failed[0] else failed[0]
+                survivors[short] = f"killed by {test} (seen to fail with the mutant active)"
             elif survivors[short].startswith("killed by"):
                 survivors[short] = UNJUDGED
             print(f"{short}: {'killed by ' + failed[0] if failed else 'survives'}")
@@ -248,6 +250,7 @@ def counts(entry: dict) -> dict:
     return {"tried": tried, "later": later, "left": left,
             "equivalent": sum(v.startswith("equivalent") for v in survivors.values()),
             "unjudged": sum(v == UNJUDGED for v in survivors.values()),
+            "accepted": sum(v.startswith("not killed") for v in survivors.values()),
             "score_run": entry["killed"] / tried if tried else None,
             "score_now": (entry["killed"] + later) / tried if tried else None}
 
@@ -309,7 +312,8 @@ def render(record: dict) -> str:
             out += ["No mutant survived.", ""]
             continue
         out += [f"Surviving mutants ({len(e['survivors'])}; {k['later']} killed by tests added since, "
-                f"{k['equivalent']} equivalent" + (f", {k['unjudged']} not judged yet" if k["unjudged"] else "")
+                f"{k['equivalent']} equivalent" + (f", {k['accepted']} not killed" if k["accepted"] else "")
+                + (f", {k['unjudged']} not judged yet" if k["unjudged"] else "")
                 + "), one line per verdict:", ""]
         by_verdict: dict[str, list[str]] = {}
         for name, verdict in e["survivors"].items():

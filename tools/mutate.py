@@ -171,10 +171,13 @@ def _verify_worker(work: Path, names: list[str], tests: list[str]) -> int:
     return 0
 
 
-def verify(work: Path, record: dict, modules: list[str], tests: list[str]) -> None:
-    """Run ``tests`` against every survivor of ``modules`` and record the ones they kill."""
+def verify(work: Path, record: dict, modules: list[str], tests: list[str], only: str = "*") -> None:
+    """Run ``tests`` against every survivor of ``modules`` (whose name matches ``only``) and record the ones they kill."""
+    import fnmatch
+
     res = results(work)
-    names = [k for m in modules for k, s in res.get(m, {}).items() if s in SURVIVED]
+    names = [k for m in modules for k, s in res.get(m, {}).items()
+             if s in SURVIVED and fnmatch.fnmatchcase(k.rsplit(".", 1)[-1], only)]
     for t in tests:  # the tests as they are now, where the mutants import from
         src = ROOT / t.split("::")[0]
         dest = work / "mutants" / src.relative_to(ROOT)
@@ -195,7 +198,7 @@ def verify(work: Path, record: dict, modules: list[str], tests: list[str]) -> No
         survivors = record["modules"].get(module, {}).get("survivors", {})
         for name, failed in found.items():
             short = name.rsplit(".", 1)[-1]
-            if short not in survivors or not name.startswith(f"hrl_edu.{module.replace('/', '.')}."):
+            if short not in survivors or name not in names or not name.startswith(f"hrl_edu.{module.replace('/', '.')}."):
                 continue
             if failed:
                 test = "tests/" + failed[0].split("tests/", 1)[-1] if "tests/" in failed[0] else failed[0]
@@ -352,6 +355,7 @@ def main(argv=None) -> int:
                     help="take the last results of --modules into the record (no timing), run nothing")
     ap.add_argument("--survivors", action="store_true", help="print each surviving mutant's diff, run nothing")
     ap.add_argument("--verify", nargs="+", metavar="TEST", help="record which survivors of --modules these tests kill")
+    ap.add_argument("--only", default="*", help="with --verify: the survivors whose name matches this glob")
     ap.add_argument("--verify-worker", nargs="+", help=argparse.SUPPRESS)
     ap.add_argument("--names", nargs="*", default=[], help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -369,7 +373,7 @@ def main(argv=None) -> int:
                     print(diff(work, name))
         return 0
     if args.verify:
-        verify(work, record, args.modules, args.verify)
+        verify(work, record, args.modules, args.verify, args.only)
         save_record(record)
     elif not args.report_only:
         session = None

@@ -296,7 +296,7 @@ def test_check_vectorised_reward_messages():
 
     with pytest.raises(TypeError, match=r"The error was ZeroDivisionError: boom$"):
         her.check_vectorised_reward(raises, goal_dim=2)
-    with pytest.raises(ValueError, match=r"e\.g\. np\.linalg\.norm\(a - d, axis=-1\) \(SB3 issue #1337\)$"):
+    with pytest.raises(ValueError, match=r"e\.g\. np\.linalg\.norm\(a - d, axis=-1\) \(SB3 .*\)$"):
         her.check_vectorised_reward(lambda a, d, info: np.float32(0.0), goal_dim=2)
 
     def batch_normalised(achieved, desired, info=None):

@@ -171,13 +171,13 @@ def _verify_worker(work: Path, names: list[str], tests: list[str]) -> int:
     return 0
 
 
-def verify(work: Path, record: dict, modules: list[str], tests: list[str], only: str = "*") -> None:
-    """Run ``tests`` against every survivor of ``modules`` (whose name matches ``only``) and record the ones they kill."""
+def verify(work: Path, modules: list[str], tests: list[str], only: tuple[str, ...] = ("*",)) -> None:
+    """Run ``tests`` against every survivor of ``modules`` whose name matches a glob of ``only``; record the kills."""
     import fnmatch
 
     res = results(work)
     names = [k for m in modules for k, s in res.get(m, {}).items()
-             if s in SURVIVED and fnmatch.fnmatchcase(k.rsplit(".", 1)[-1], only)]
+             if s in SURVIVED and any(fnmatch.fnmatchcase(k.rsplit(".", 1)[-1], g) for g in only)]
     for t in tests:  # the tests as they are now, where the mutants import from
         src = ROOT / t.split("::")[0]
         dest = work / "mutants" / src.relative_to(ROOT)
@@ -191,6 +191,7 @@ def verify(work: Path, record: dict, modules: list[str], tests: list[str], only:
         if line.startswith("{"):
             item = json.loads(line)
             found[item["mutant"]] = item["failed"]
+    record = load_record()  # as it is now: other runs may have written it meanwhile
     if "" in found or proc.returncode:
         raise SystemExit(f"the tests do not pass without a mutant, or the check failed:\n{proc.stdout[-3000:]}"
                          f"\n{proc.stderr[-3000:]}")
@@ -206,6 +207,7 @@ def verify(work: Path, record: dict, modules: list[str], tests: list[str], only:
             elif survivors[short].startswith("killed by"):
                 survivors[short] = UNJUDGED
             print(f"{short}: {'killed by ' + failed[0] if failed else 'survives'}")
+    save_record(record)
 
 
 # ------------------------------------------------------------------------------------- the record
@@ -218,7 +220,7 @@ def save_record(record: dict) -> None:
 
 
 def record_module(record: dict, module: str, statuses: dict[str, str], tests: list[str],
-                  session: dict | None) -> None:
+                  run: dict | None) -> None:
     """Put a module's latest statuses into the record; keep the verdicts of the mutants that still survive."""
     entry = record["modules"].setdefault(module, {})
     old = entry.get("survivors", {})
@@ -234,8 +236,8 @@ def record_module(record: dict, module: str, statuses: dict[str, str], tests: li
         "survivors": {short[k]: old.get(short[k], UNJUDGED) for k, s in sorted(statuses.items(), key=_natural)
                       if s in SURVIVED},
     })
-    if session is not None:
-        entry.setdefault("sessions", []).append(session)
+    if run is not None:
+        entry.setdefault("runs", []).append(run)
 
 
 def _natural(item):
@@ -273,9 +275,9 @@ def summary_table(record: dict) -> str:
     for module in [m for m in MODULES if m in record["modules"]]:
         e = record["modules"][module]
         k = counts(e)
-        sessions = e.get("sessions", [])
-        wall = _minutes(sum(s["wall_s"] for s in sessions)) if sessions else "-"
-        loads = [x for s in sessions for x in (s["load_min"], s["load_max"])]
+        runs = e.get("runs", [])
+        wall = _minutes(sum(s["wall_s"] for s in runs)) if runs else "-"
+        loads = [x for s in runs for x in (s["load_min"], s["load_max"])]
         load = f"{min(loads):.1f}-{max(loads):.1f}" if loads else "-"
         left = f"{k['left']} ({k['left'] / k['tried']:.0%})" if k["tried"] else "-"
         rows.append(f"| {module} | {e['mutants']} | {k['tried']} | {e['killed']} | "
@@ -306,10 +308,10 @@ def render(record: dict) -> str:
                 ""]
         if e.get("not_run"):
             out += [f"{e['not_run']} of its {e['mutants']} mutants were not run (the run was stopped).", ""]
-        for s in e.get("sessions", []):
+        for s in e.get("runs", []):
             out.append(f"- run of {s['date']}: {_minutes(s['wall_s'])}, load average {s['load_min']:.1f}-"
                        f"{s['load_max']:.1f}" + (f"; {s['note']}" if s.get("note") else ""))
-        if e.get("sessions"):
+        if e.get("runs"):
             out.append("")
         if not e.get("survivors"):
             out += ["No mutant survived.", ""]
@@ -355,7 +357,7 @@ def main(argv=None) -> int:
                     help="take the last results of --modules into the record (no timing), run nothing")
     ap.add_argument("--survivors", action="store_true", help="print each surviving mutant's diff, run nothing")
     ap.add_argument("--verify", nargs="+", metavar="TEST", help="record which survivors of --modules these tests kill")
-    ap.add_argument("--only", default="*", help="with --verify: the survivors whose name matches this glob")
+    ap.add_argument("--only", nargs="+", default=["*"], help="with --verify: the survivors whose name matches a glob")
     ap.add_argument("--verify-worker", nargs="+", help=argparse.SUPPRESS)
     ap.add_argument("--names", nargs="*", default=[], help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -373,10 +375,9 @@ def main(argv=None) -> int:
                     print(diff(work, name))
         return 0
     if args.verify:
-        verify(work, record, args.modules, args.verify, args.only)
-        save_record(record)
+        verify(work, args.modules, args.verify, args.only)
     elif not args.report_only:
-        session = None
+        run = None
         if not args.record_only:
             if args.fresh:
                 shutil.rmtree(work / "mutants", ignore_errors=True)
@@ -389,14 +390,15 @@ def main(argv=None) -> int:
                                 *names], cwd=work, env=env, check=False)
             wall = time.time() - start
             print(f"mutmut: {wall:.0f} s for {' '.join(args.modules)}")
-            session = {"date": datetime.now(timezone.utc).strftime("%Y-%m-%d"), "wall_s": round(wall),
+            run = {"date": datetime.now(timezone.utc).strftime("%Y-%m-%d"), "wall_s": round(wall),
                        "load_min": round(min(load.samples), 1), "load_max": round(max(load.samples), 1)}
             if len(args.modules) > 1:
-                session["note"] = f"one run for {' '.join(args.modules)}"
+                run["note"] = f"one run for {' '.join(args.modules)}"
         res = results(work)
+        record = load_record()  # as it is now: other runs may have written it while this one ran
         for module in args.modules:
             if module in res:
-                record_module(record, module, res[module], args.tests, session)
+                record_module(record, module, res[module], args.tests, run)
         save_record(record)
     print(summary_table(record))
     write_report(record)

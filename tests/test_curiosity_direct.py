@@ -5,12 +5,12 @@ Each test pins one behaviour that tests/test_curiosity.py leaves open (mutation 
 data/benchmarks/mutation.md); tests/test_chac.py checks CHAC by training runs, too slow for mutation testing.
 """
 
-import re
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 import torch
+from messages import full
 
 from hrl_edu import agent as agent_mod
 from hrl_edu import curiosity, hac
@@ -24,10 +24,6 @@ from hrl_edu.curiosity import (
     normalise,
     prediction_error,
 )
-
-
-def full(message: str) -> str:
-    return "^" + re.escape(message) + "$"
 
 
 def same_weights(a: torch.nn.Module, b: torch.nn.Module) -> bool:

@@ -5,10 +5,10 @@ Each test pins one behaviour that tests/test_curriculum_shaping.py and tests/tes
 (mutation testing found them: see data/benchmarks/mutation.md). Expected values are written out by hand.
 """
 
-import re
 
 import numpy as np
 import pytest
+from messages import full
 
 from hrl_edu.curriculum import (
     CurriculumConfig,
@@ -19,10 +19,6 @@ from hrl_edu.curriculum import (
     minmax,
     softmax,
 )
-
-
-def full(message: str) -> str:
-    return "^" + re.escape(message) + "$"
 
 
 # ------------------------------------------------------------------------- softmax, difficulty

@@ -5,10 +5,10 @@ Each test pins one behaviour that tests/test_replay_her.py leaves open (mutation
 data/benchmarks/mutation.md). Expected values are written out here, not computed by hrl_edu.
 """
 
-import re
 
 import numpy as np
 import pytest
+from messages import full
 
 from hrl_edu import her
 from hrl_edu.replay import EpisodeReplay, goal_fields
@@ -38,10 +38,6 @@ def rows(n=4):
     return {"desired_goal": np.full((n, 1), -5.0, np.float32), "next_achieved_goal": 10.0 * np.arange(n)[:, None],
             "reward": np.full(n, -1.0, np.float32), "terminated": np.zeros(n, np.float32)}
 
-
-def full(message: str) -> str:
-    """A pattern that matches exactly this message."""
-    return "^" + re.escape(message) + "$"
 
 
 # ------------------------------------------------------------------------- goal choice and the ratio

@@ -1,7 +1,8 @@
 """One knob for how much compute a tutorial or test spends: ``HRL_EDU_BUDGET``.
 
 * ``smoke``: every cell runs, tiny sizes (CI; a whole tutorial in well under two minutes);
-* ``standard``: what a learner runs on a laptop (a few minutes per training);
+* ``standard``: what a learner runs on a laptop (a few minutes per training; a whole tutorial from half a minute to
+  half an hour on a busy 2-core machine, as docs/instructor_guide.md lists);
 * ``full``: the sizes behind the reference results in ``data/``.
 
 A tutorial states its sizes in one place, visibly::

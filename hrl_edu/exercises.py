@@ -731,7 +731,7 @@ EXERCISES: dict[str, list[tuple[str, str]]] = {
 
 
 # ---------------------------------------------------------------------------------------------------------
-# tutorial 10 (added after EXERCISES above; registered at the end)
+# tutorial 10: its checkers (entered in EXERCISES below them)
 
 
 def _maze_probe(seed: int = 0, steps: int = 12):
@@ -823,7 +823,8 @@ def check_threshold(fn) -> bool:
             return _not_solved(getattr(fn, "__name__", "your function"))
         if got is None:
             maze.close()
-            raise AssertionError(f"{what}: you returned None; return the distance as a float")
+            raise AssertionError(f"{what}: your function returned None (is its last line a `return ...`?); return the "
+                                 "distance as a float")
         got = float(got)
         reached = float(np.asarray(reward(ag0, ag0 + np.array([got, 0.0])))) == 0.0
         if abs(got - want) > 1e-6:

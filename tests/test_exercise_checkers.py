@@ -83,6 +83,26 @@ def _right_answers():
     def sim_seconds(env):
         return env.unwrapped.model.opt.timestep * env.unwrapped.frame_skip
 
+    def goal_dims(obs, achieved, every=True):
+        rows = obs if every else obs[:1]          # every=False: the slip of matching the first state only
+        dims = []
+        for k in range(achieved.shape[1]):
+            same = [j for j in range(obs.shape[1]) if np.allclose(rows[:, j], achieved[: len(rows), k], rtol=0, atol=1e-9)]
+            if not same:
+                return None
+            dims.append(same[0])
+        return np.array(dims, dtype=int)
+
+    def threshold(reward, achieved, hi=1e3):
+        lo = 0.0
+        for _ in range(80):
+            mid = (lo + hi) / 2
+            if float(reward(achieved, achieved + np.array([mid, 0.0]))) == 0.0:
+                lo = mid
+            else:
+                hi = mid
+        return lo
+
     return {
         "check_go_to_goal": (go_to_goal, lambda obs: np.zeros(2, np.float32), "success 0.00"),
         "check_td_target": (lambda r, d, q, g: r + g * (1 - d) * q, lambda r, d, q, g: r - g * (1 - d) * q, "sign error"),
@@ -117,6 +137,8 @@ def _right_answers():
         "check_saturation": (lambda u: float(np.mean(np.abs(u) > 3)), lambda u: float(np.mean(np.abs(u) >= 3)),
                              "strictly"),
         "check_verdict": (lambda a, b: _verdict(a, b), lambda a, b: _verdict(a, b, level=0.90), "a 90% interval"),
+        "check_goal_dims": (goal_dims, lambda o, g: goal_dims(o, g, every=False), "it must match at every state"),
+        "check_threshold": (threshold, lambda r, a: threshold(r, a, hi=10.0), "start the bracket wide enough"),
     }
 
 
@@ -134,8 +156,8 @@ ANSWERS = _right_answers()
 FUNCTION_CHECKERS = sorted(ANSWERS)
 
 
-def test_every_checker_of_tutorials_00_to_09_is_tried():
-    checkers = {name for nb, items in ex.EXERCISES.items() if nb[:2] <= "09" for name, _ in items}
+def test_every_checker_of_the_course_is_tried():
+    checkers = {name for items in ex.EXERCISES.values() for name, _ in items}
     assert checkers - {"check_measurement"} <= set(ANSWERS), sorted(checkers - set(ANSWERS) - {"check_measurement"})
 
 
@@ -156,7 +178,8 @@ def test_checker_reports_a_stub_as_not_solved(name, capsys):
     assert "not solved yet" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize("name", sorted(set(FUNCTION_CHECKERS) - {"check_penalty"}))  # None is a penalty's answer
+# None is an answer of these two: no penalty; no entry holds the achieved goal
+@pytest.mark.parametrize("name", sorted(set(FUNCTION_CHECKERS) - {"check_penalty", "check_goal_dims"}))
 def test_checker_says_a_function_returned_none(name):
     rejects(getattr(ex, name), returns_none, match="your function returned None")
 

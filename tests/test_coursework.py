@@ -3,7 +3,8 @@
 The build (``make assignments``) and the grader (``make grade``) are run here on the real tutorials: every student
 notebook runs top to bottom at the smoke budget and reports each exercise as not solved yet; the instructor
 notebooks are the tutorials themselves, which ``test_notebooks.py`` executes with every check asserted; a solved, a
-partly solved and a broken submission made here are graded.
+partly solved and a broken submission of tutorial 00 and a solved and an unsolved one of tutorial 10, made here, are
+graded.
 """
 
 import copy
@@ -148,10 +149,10 @@ def test_student_notebook_runs_and_reports_every_exercise_unsolved(built, name, 
 NAME = "00_setup_and_rendering"
 
 
-def _submission(built, solve=(), edit=None):
-    """The student notebook of tutorial 00 with the answers of ``solve`` filled in from the instructor's."""
-    nb = json.loads((built / "student" / f"{NAME}.ipynb").read_text())
-    answers = {_meta(c)["grade_id"]: c["source"] for c in _cells(built / "instructor" / f"{NAME}.ipynb") if _meta(c).get("solution")}
+def _submission(built, solve=(), edit=None, name=NAME):
+    """The student notebook of tutorial ``name`` (00) with the answers of ``solve`` filled in from the instructor's."""
+    nb = json.loads((built / "student" / f"{name}.ipynb").read_text())
+    answers = {_meta(c)["grade_id"]: c["source"] for c in _cells(built / "instructor" / f"{name}.ipynb") if _meta(c).get("solution")}
     for c in nb["cells"]:
         if _meta(c).get("grade_id") in solve:
             c["source"] = copy.deepcopy(answers[_meta(c)["grade_id"]])
@@ -208,6 +209,21 @@ def test_grading_scores_solved_partly_solved_and_broken_submissions(built, tmp_p
     for student in ("solved", "partly", "broken"):
         assert (out / "feedback" / student / f"{NAME}.html").stat().st_size > 1000
         assert "t00_go_to_goal" in (out / "feedback" / student / "summary.md").read_text()
+
+
+@pytest.mark.slow
+def test_grading_scores_tutorial_10s_two_exercises(built, tmp_path):
+    """Tutorial 10's two exercises are graded like 00's: both answers score, the stubs score 0 and say why."""
+    name = "10_bring_your_own_task"
+    answers = {_meta(c)["grade_id"] for c in _cells(built / "instructor" / f"{name}.ipynb") if _meta(c).get("solution")}
+    subs = tmp_path / "submissions"
+    _write(subs, "solved", _submission(built, answers, name=name), name=name)
+    _write(subs, "stub", _submission(built, name=name), name=name)
+    rows = grade.grade(subs, tmp_path / "grades", course=built / "course", timeout=900, cell_timeout=120)
+    score = {(r["student"], r["exercise"]): float(r["score"]) for r in rows if r["exercise"]}
+    ex = ("t10_goal_dims", "t10_threshold")
+    assert [score["solved", e] for e in ex] == [1, 1] and [score["stub", e] for e in ex] == [0, 0], score
+    assert all("not solved yet" in r["feedback"] for r in rows if r["student"] == "stub")
 
 
 @pytest.mark.slow

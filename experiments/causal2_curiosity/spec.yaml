@@ -22,7 +22,7 @@ notes: "CHAC's min-max range freezes once a level's buffer has been filled, whil
   reaches the top level's subgoals as often as under HAC (l1_subgoal_success 0.77-0.82 against 0.74-0.82), so the
   loss is in what the levels learn about reaching the goal, a candidate reason this sweep does not test on its own.
   Seeds of one arm may come from different commits of the same code path; each run's config.json names its commit."
-instruments: [l0_curiosity_p10, l0_curiosity_p90, l1_curiosity_p10, l1_curiosity_p90, l1_subgoal_success]
+instruments: [l0_curiosity_p10, l0_curiosity_mean, l0_curiosity_p90, l1_curiosity_p10, l1_curiosity_p90, l1_subgoal_success]
 protocol:
   metric: eval_success_rate
   seeds: 5

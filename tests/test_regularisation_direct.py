@@ -179,11 +179,12 @@ def test_choose_subgoal_measures_from_the_current_state():
     np.testing.assert_allclose(choose_subgoal(z_now, cand, [0, 0], [0, 0]), [10.0, 8.0])
 
 
-def test_choose_subgoal_at_the_current_state_returns_it_in_float64_and_pushes_from_1e_9_on():
+def test_choose_subgoal_is_float64_returns_the_current_state_as_is_and_pushes_from_1e_9_on():
     g = choose_subgoal([1.0, 1.0], np.float32([[1.0, 1.0]]), [0], [0])
     assert g.dtype == np.float64 and g.tolist() == [1.0, 1.0]
     np.testing.assert_allclose(choose_subgoal([0.0, 0.0], [[1e-9, 0.0]], [0], [0]), [5.0 + 1e-9, 0.0], rtol=1e-15)
     np.testing.assert_allclose(choose_subgoal([0.0, 0.0], [[0.5, 0.0]], [0], [0], delta=1.0), [1.5, 0.0])
+    assert choose_subgoal(np.zeros(2, np.longdouble), [[0.5, 0.0]], [0], [0]).dtype == np.float64  # pushed, too
 
 
 def test_choose_subgoal_scores_float32_potentials_in_float64():

@@ -27,7 +27,9 @@ counts as a survivor.
 ``--verify TESTS`` checks tests written after a run against its survivors without a new mutmut run (a new test
 selection would make mutmut start the module over): in one process inside the run's ``mutants/`` it runs the
 tests once with no mutant (they must pass), then once with each surviving mutant active (mutmut's trampoline
-switch), and records ``killed by <first failing test>`` for every survivor a test fails with.
+switch), and records ``killed by <first failing test>`` for every survivor a test fails with. The clean run has no
+time limit; a mutant's run stops after ``--timeout`` s of wall time (120 by default) and then counts as failed, so on
+a loaded machine raise it.
 """
 
 from __future__ import annotations
@@ -122,8 +124,9 @@ class LoadSampler:
 
 
 # ------------------------------------------------------------------------------------- verifying new tests
-def _verify_worker(work: Path, names: list[str], tests: list[str]) -> int:
-    """Inside the run's mutants/: the tests with no mutant, then with each mutant; one JSON line per mutant."""
+def _verify_worker(work: Path, names: list[str], tests: list[str], timeout: int = 120) -> int:
+    """Inside the run's mutants/: the tests with no mutant (no time limit: the imports are paid there), then with
+    each mutant (at most ``timeout`` s of wall time); one JSON line per mutant."""
     import signal
 
     import pytest
@@ -138,15 +141,15 @@ def _verify_worker(work: Path, names: list[str], tests: list[str]) -> int:
                 self.failed.append(report.nodeid)
 
     def alarm(signum, frame):
-        raise TimeoutError("the mutant ran for over 120 s")
+        raise TimeoutError(f"the mutant ran for over {timeout} s")
 
     signal.signal(signal.SIGALRM, alarm)
     args = ["-q", "-x", "-p", "no:randomly", "-p", "no:cacheprovider", "--no-header", "--rootdir", ".",
             "-o", "addopts=", *tests]
 
-    def run() -> list[str]:
+    def run(limit: int = timeout) -> list[str]:
         f = Failures()
-        signal.alarm(120)
+        signal.alarm(limit)  # 0: none
         try:
             code = pytest.main(args, plugins=[f])
         except TimeoutError as exc:
@@ -160,7 +163,7 @@ def _verify_worker(work: Path, names: list[str], tests: list[str]) -> int:
     if not Path(hrl_edu.__file__).resolve().is_relative_to(work / "mutants"):
         raise SystemExit(f"hrl_edu imported from {hrl_edu.__file__}, not from the mutants")
     set_mutant_under_test("")
-    clean = run()
+    clean = run(0)
     if clean:
         print(json.dumps({"mutant": "", "failed": clean}), flush=True)
         return 1
@@ -171,7 +174,7 @@ def _verify_worker(work: Path, names: list[str], tests: list[str]) -> int:
     return 0
 
 
-def verify(work: Path, modules: list[str], tests: list[str], only: tuple[str, ...] = ("*",)) -> None:
+def verify(work: Path, modules: list[str], tests: list[str], only: tuple[str, ...] = ("*",), timeout: int = 120) -> None:
     """Run ``tests`` against every survivor of ``modules`` whose name matches a glob of ``only``; record the kills."""
     import fnmatch
 
@@ -184,7 +187,7 @@ def verify(work: Path, modules: list[str], tests: list[str], only: tuple[str, ..
         dest.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(src, dest)
     env = {**os.environ, "HRL_EDU_BUDGET": "smoke", "PYTHONPATH": str(work / "mutants")}
-    proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--verify-worker", *tests, "--modules", *modules, "--names",
+    proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--verify-worker", *tests, "--modules", *modules, "--timeout", str(timeout), "--names",
                            *names], cwd=work / "mutants", env=env, capture_output=True, text=True, check=False)
     found = {}
     for line in proc.stdout.splitlines():
@@ -358,11 +361,13 @@ def main(argv=None) -> int:
     ap.add_argument("--survivors", action="store_true", help="print each surviving mutant's diff, run nothing")
     ap.add_argument("--verify", nargs="+", metavar="TEST", help="record which survivors of --modules these tests kill")
     ap.add_argument("--only", nargs="+", default=["*"], help="with --verify: the survivors whose name matches a glob")
+    ap.add_argument("--timeout", type=int, default=120,
+                    help="with --verify: wall seconds a run with a mutant may take (over it counts as a failure)")
     ap.add_argument("--verify-worker", nargs="+", help=argparse.SUPPRESS)
     ap.add_argument("--names", nargs="*", default=[], help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.verify_worker:
-        return _verify_worker(workdir(args.modules), args.names, args.verify_worker)
+        return _verify_worker(workdir(args.modules), args.names, args.verify_worker, args.timeout)
     unknown = [m for m in args.modules if m not in MODULES]
     if unknown:
         ap.error(f"unknown module(s) {unknown}; allowed: {' '.join(MODULES)}")
@@ -375,7 +380,7 @@ def main(argv=None) -> int:
                     print(diff(work, name))
         return 0
     if args.verify:
-        verify(work, args.modules, args.verify, args.only)
+        verify(work, args.modules, args.verify, args.only, args.timeout)
     elif not args.report_only:
         run = None
         if not args.record_only:

@@ -110,6 +110,7 @@ def test_attempt_reach_pairs_of_one_episode_written_out():
     # steps 1: pairs (0, 1), (1, 2); squares 9, 16, 0, 0 -> sqrt(25 / 4)
     assert attempt_reach(z, ep, 1) == 2.5
     assert attempt_reach(z, ep, 2) == math.sqrt(12.5)  # the pair (0, 2) only
+    assert attempt_reach([[0.0], [5.0], [8.0], [8.0]], [0, 1, 1, 1], 1) == math.sqrt(4.5)  # pairs (1, 2), (2, 3)
     assert attempt_reach(z, [0, 1, 2, 3], 1) == 0.0  # no pair within an episode
     assert attempt_reach(z[:2], ep[:2], 2) == 0.0  # too short
     with pytest.raises(ValueError, match=full("steps must be >= 1; got 0")):

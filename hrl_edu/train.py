@@ -90,6 +90,13 @@ def load_run(run_dir: str | Path) -> Run:
 
 
 
+def _note_continuation(out: Path, key: str, env_steps: int, **extra) -> None:
+    """Append a continuation (``resumes`` or ``warm_restarts``) with its step and commit to the run's config.json."""
+    data = json.loads((out / "config.json").read_text())
+    data.setdefault(key, []).append({"env_steps": int(env_steps), "commit": git_commit(), **extra})
+    (out / "config.json").write_text(json.dumps(data, indent=2))
+
+
 def train(
     algo: str,
     env_id: str,
@@ -177,10 +184,7 @@ def train(
             if hasattr(agent, name):  # counters the agent keeps (HAC: learning_starts_episodes)
                 setattr(agent, name, value)
         first_seed = train_cfg.seed + 1_000_003 * (episodes + 1)  # a fresh env stream, seeded
-        data = json.loads((out / "config.json").read_text())
-        data.setdefault("warm_restarts", []).append(
-            {"env_steps": env_steps, "commit": git_commit(), "note": "replay buffers started empty"})
-        (out / "config.json").write_text(json.dumps(data, indent=2))
+        _note_continuation(out, "warm_restarts", env_steps, note="replay buffers started empty")
     elif resume:
         ckpt = runs.load_torch(out / "checkpoint.pt", ("agent", "env_steps"))
         runs.refuse_slim(out / "checkpoint.pt", ckpt)
@@ -199,9 +203,7 @@ def train(
         env.unwrapped.np_random.bit_generator.state = res["env_rng"]
         first_seed = None
         # an exact continuation is the same run; recorded so that a reader (and the protocol) can check the commit
-        data = json.loads((out / "config.json").read_text())
-        data.setdefault("resumes", []).append({"env_steps": int(env_steps), "commit": git_commit()})
-        (out / "config.json").write_text(json.dumps(data, indent=2))
+        _note_continuation(out, "resumes", env_steps)
         rows = [r for r in runs.read_rows(out) if r["env_steps"] <= env_steps]
     else:
         (out / "config.json").write_text(

@@ -181,7 +181,10 @@ def verify(work: Path, modules: list[str], tests: list[str], only: tuple[str, ..
     res = results(work)
     names = [k for m in modules for k, s in res.get(m, {}).items()
              if s in SURVIVED and any(fnmatch.fnmatchcase(k.rsplit(".", 1)[-1], g) for g in only)]
-    for t in tests:  # the tests as they are now, where the mutants import from
+    # the tests as they are now, where the mutants import from, with the helper modules they import (conftest,
+    # messages, ...), which may be newer than the run's copy of tests/
+    helpers = [p.relative_to(ROOT).as_posix() for p in (ROOT / "tests").glob("*.py") if not p.name.startswith("test_")]
+    for t in [*helpers, *tests]:
         src = ROOT / t.split("::")[0]
         dest = work / "mutants" / src.relative_to(ROOT)
         dest.parent.mkdir(parents=True, exist_ok=True)

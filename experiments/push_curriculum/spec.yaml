@@ -9,12 +9,15 @@ sweeps:
   dcl: {spec: dcl.yaml, runs: data/push_curriculum/dcl}
   uniform: {spec: uniform.yaml, runs: data/push_curriculum/uniform}
   flat: {spec: flat.yaml, runs: data/push_curriculum/flat}
+  pilot: {spec: pilot.yaml, runs: data/push_curriculum/pilot}
 arms:
   flat_sac_her: flat/sac_her_ng
   uniform: uniform/uniform
   dcl_paper: dcl/dcl_paper
   dcl_reverse: dcl/dcl_reverse
   dcl_learning_progress: dcl/dcl_learning_progress
+  pilot_uniform_normalised: pilot/uniform_normalised
+  pilot_uniform_normalised_256: pilot/uniform_normalised_256
 instruments: [p_behind, p_nudge, p_push]
 protocol:
   metric: eval_success_rate

@@ -6,6 +6,7 @@ data/benchmarks/mutation.md). Expected values are written out by hand.
 """
 
 import numpy as np
+import pytest
 
 from hrl_edu.shaping import negative_distance, ng_shaping, paper_shaping
 
@@ -27,3 +28,15 @@ def test_terms_and_potential_are_float64_for_extended_precision_inputs():
         assert f.dtype == np.float64
     for d in (negative_distance([one], [zero]), negative_distance([zero], [one])):
         assert d.dtype == np.float64 and d.tolist() == [-np.sqrt(2.0)]
+
+
+def test_negative_distance_is_minus_the_distance_over_scale_between_two_nonzero_points():
+    # |(4, 6) - (1, 2)| = |(3, 4)| = 5; scale 2 halves it. Rows are independent; the last axis is the vector.
+    d = negative_distance([[4.0, 6.0], [1.0, 2.0]], [[1.0, 2.0], [1.0, 2.0]], scale=2.0)
+    assert d.tolist() == [-2.5, 0.0]
+    assert negative_distance([4.0, 6.0], [1.0, 2.0], scale=0.5).tolist() == -10.0
+
+
+def test_negative_distance_names_both_shapes_when_the_last_axes_differ():
+    with pytest.raises(ValueError, match=r"achieved \(1, 2\) and goal \(1, 3\) differ in their last axis"):
+        negative_distance([[0.0, 0.0]], [[0.0, 0.0, 0.0]])

@@ -309,3 +309,15 @@ def test_final_init_bounds_the_last_layers_of_actor_and_both_critics():
         for p in (last.weight, last.bias):
             assert p.abs().max() <= 1e-6 and p.abs().max() > 1e-7
         assert net[0].weight.abs().max() > 0.1  # the hidden layer keeps PyTorch's init
+
+
+def test_exploration_clamps_the_log_std_to_its_configured_range():
+    lrn = SAC(OBS, GOAL, LOW, HIGH, SACConfig(hidden=(8,), log_std_min=-1.0, log_std_max=0.5), seed=0)
+    with torch.no_grad():  # mean 0; raw log std -5 and +5, clamped to -1 and 0.5
+        lrn.actor.net[-1].weight.zero_()
+        lrn.actor.net[-1].bias.copy_(torch.tensor([0.0, 0.0, -5.0, 5.0]))
+    obs, goal = _inputs(n=6)
+    gen = torch.Generator().set_state(lrn.torch_rng.get_state())
+    eps = torch.randn((6, 2), generator=gen).double().numpy()
+    want = np.tanh(np.array([np.exp(-1.0), np.exp(0.5)]) * eps) * HALF + MID
+    np.testing.assert_allclose(lrn.act(obs, goal, explore=True), want, rtol=1e-5, atol=1e-6)

@@ -13,18 +13,11 @@ import numpy as np
 import pytest
 import torch
 from messages import full
+from tiny_learner import GOAL, HALF, HIGH, LOW, MID, OBS
+from tiny_learner import inputs as _inputs
 from torch import nn
 
 from hrl_edu.ddpg import DDPG, DDPGConfig
-
-OBS, GOAL = 3, 2
-LOW, HIGH = np.array([-1.0, 0.0], np.float32), np.array([1.0, 4.0], np.float32)
-MID, HALF = (HIGH + LOW) / 2, (HIGH - LOW) / 2  # (0, 2) and (1, 2)
-
-
-def _inputs(n=5, seed=0):
-    rng = np.random.default_rng(seed)
-    return rng.normal(size=(n, OBS)).astype(np.float32), rng.normal(size=(n, GOAL)).astype(np.float32)
 
 
 def _greedy_by_hand(lrn, obs, goal):

@@ -14,18 +14,11 @@ import numpy as np
 import pytest
 import torch
 from messages import full
+from tiny_learner import GOAL, HALF, HIGH, LOW, MID, OBS
+from tiny_learner import inputs as _inputs
 from torch import nn
 
 from hrl_edu.sac import SAC, DiscreteSAC, DiscreteSACConfig, SACConfig
-
-OBS, GOAL = 3, 2
-LOW, HIGH = np.array([-1.0, 0.0], np.float32), np.array([1.0, 4.0], np.float32)
-MID, HALF = (HIGH + LOW) / 2, (HIGH - LOW) / 2  # (0, 2) and (1, 2)
-
-
-def _inputs(n=5, seed=0):
-    rng = np.random.default_rng(seed)
-    return rng.normal(size=(n, OBS)).astype(np.float32), rng.normal(size=(n, GOAL)).astype(np.float32)
 
 
 def _mlp_by_hand(seq, x):
@@ -118,12 +111,17 @@ def test_configs_accept_the_closed_ends_of_their_ranges():
         assert all(getattr(cfg, k) == v for k, v in kw.items())
 
 
-@pytest.mark.parametrize("kw, message", [
+# the range checks both SAC configs share
+SHARED_RANGES = [
     ({"gamma": -0.1}, "gamma must be in [0, 1]; got -0.1"),
     ({"gamma": 1.5}, "gamma must be in [0, 1]; got 1.5"),
     ({"tau": 0.0}, "tau must be in (0, 1]; got 0.0"),
     ({"tau": 1.5}, "tau must be in (0, 1]; got 1.5"),
     ({"alpha_init": 0.0}, "alpha_init must be > 0; got 0.0"),
+]
+
+
+@pytest.mark.parametrize("kw, message", SHARED_RANGES + [
     ({"clip_target": True}, "clip_target=True needs q_bound (the target is clipped to [-q_bound, 0])"),
     ({"final_init": 0.0}, "final_init must be > 0 or None (PyTorch's default init); got 0.0"),
 ])
@@ -132,12 +130,7 @@ def test_sac_config_refuses_values_outside_its_ranges_with_its_messages(kw, mess
         SACConfig(**kw)
 
 
-@pytest.mark.parametrize("kw, message", [
-    ({"gamma": -0.1}, "gamma must be in [0, 1]; got -0.1"),
-    ({"gamma": 1.5}, "gamma must be in [0, 1]; got 1.5"),
-    ({"tau": 0.0}, "tau must be in (0, 1]; got 0.0"),
-    ({"tau": 1.5}, "tau must be in (0, 1]; got 1.5"),
-    ({"alpha_init": 0.0}, "alpha_init must be > 0; got 0.0"),
+@pytest.mark.parametrize("kw, message", SHARED_RANGES + [
     ({"target_entropy_scale": 1.0}, "target_entropy_scale must be in [0, 1); got 1.0"),
     ({"target_entropy_scale": -0.5}, "target_entropy_scale must be in [0, 1); got -0.5"),
 ])

@@ -273,8 +273,8 @@ def main(argv: list[str] | None = None) -> int:
                 return 0
             exp = experiments.load_experiment(args.compare)
             print(experiments.format_compare(exp))
-            if not args.no_write:
-                print(f"wrote {experiments.write_readme(exp)}")
+            if not args.no_write:   # the index quotes every experiment's answers, so it is rewritten too
+                print(f"wrote {experiments.write_readme(exp)}, {experiments.write_index()}")
             return 0
         if args.command == "report":
             from hrl_edu import report

@@ -725,11 +725,16 @@ def index(names: list[str] | None = None) -> str:
     return "\n".join(out) + "\n"
 
 
+def write_index() -> Path:
+    """Rewrite experiments/README.md (:func:`index`); returns its path."""
+    (EXPERIMENTS / "README.md").write_text(index())
+    return EXPERIMENTS / "README.md"
+
+
 def write_all() -> list[Path]:
     """Rewrite every experiment's README and the index; returns the files written."""
     paths = [write_readme(load_experiment(n)) for n in experiment_names()]
-    (EXPERIMENTS / "README.md").write_text(index())
-    return [*paths, EXPERIMENTS / "README.md"]
+    return [*paths, write_index()]
 
 
 def run(name: str | Path, workers: int | None = None, only: str | None = None, progress: bool = True) -> dict:

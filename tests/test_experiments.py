@@ -211,6 +211,7 @@ def test_report_compare_writes_the_readme(tiny, capsys):
     assert "5 of 5 finished runs (1 cut short, not counted): met" in text   # ... and not counted
     assert "hrl-edu sweep tiny.yaml --out data/tiny" in text
     assert (tiny / "experiments" / "tiny" / "curves.png").stat().st_size > 0
+    assert "new - old: sustained" in (tiny / "experiments" / "README.md").read_text()   # the index follows
     assert cli.main(["report", "--compare", "nothing_here"]) == 2
 
 

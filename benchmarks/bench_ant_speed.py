@@ -3,9 +3,12 @@
 The set-up is the chosen AntReacher one (``experiments/ant_reacher/attribution.yaml``, arm c_hac_time_scales):
 2-level HAC, ``body=heavy subgoal=xy``, ``ddpg.normalise_inputs=true l0_goal_horizon=100 time_scales=25,20
 subgoal_radius=2.0 l0_updates_per_episode=200``, one torch thread. Each arm is its own agent and env, built
-from the same seed and warmed up the same way; then every repeat plays one training episode per arm (the
-order rotated each repeat), so the machine's load falls on every arm alike. The ratio of an arm's env steps/s
-to today's is taken within each repeat; the median and the range over the repeats are printed.
+from the same seed and warmed up the same way; then every repeat plays ``--episodes`` training episodes per arm
+(the order rotated each repeat). Speed is env steps per second of this thread's CPU time (``time.thread_time``;
+one torch thread runs in it), so other processes on a shared machine do not enter it; wall-clock rates are
+printed beside it. The headline ratio is an arm's total env steps per CPU second over all repeats against
+today's: each update round is per episode, so an arm whose episodes end sooner pays more updates per env step,
+and single-repeat ratios carry that noise (their median and range are printed too).
 
 Arms (``ARMS``): today's path (``ddpg.fast_act=false``, the published physics), then one change at a time on
 top of the previous arm. Arms marked "same results" are bit-identical to today's (tested); the others change
@@ -14,7 +17,7 @@ what is learned and are switches, default off. Also printed: what 2 torch thread
 under the same random torques, against HAC's RK4 and against RK4 at half the step (an estimate of RK4's own
 integration error).
 
-    python benchmarks/bench_ant_speed.py                 # 5 repeats: an hour or more when 2 cores carry load 20
+    python benchmarks/bench_ant_speed.py                 # 5 repeats x 3 episodes: about 15 min of a core
     python benchmarks/bench_ant_speed.py --quick         # smoke check
 """
 
@@ -74,13 +77,16 @@ def build(env_kwargs: dict, overrides: dict, seed: int = 0):
     return {"env": env, "agent": agent, "timers": timers}
 
 
-def speed_section(repeats: int, save=None) -> dict:
+def speed_section(repeats: int, save=None, episodes: int = 3) -> dict:
     torch.set_num_threads(1)
     arms = {}
     for name, (kw, over, _same) in ARMS.items():
         arms[name] = build(kw, over)
     names = list(ARMS)
     rows = {n: [] for n in names}
+    wall = {n: [] for n in names}
+    ep_steps = {n: [] for n in names}
+    cpu_total = {n: 0.0 for n in names}
     parts = {n: {k: 0.0 for k in ("env.step", "acting", "updates", "total")} for n in names}
     steps_total = {n: 0 for n in names}
     for r in range(repeats):
@@ -89,32 +95,44 @@ def speed_section(repeats: int, save=None) -> dict:
             a = arms[n]
             before = {k: t.s for k, t in a["timers"].items()}
             s0 = a["agent"].env_steps
-            t0 = time.perf_counter()
-            a["agent"].run_episode(a["env"], train=True)
-            took = time.perf_counter() - t0
+            # CPU time of this thread (one torch thread runs in it): another process's load does not enter it
+            t0, c0 = time.perf_counter(), time.thread_time()
+            for _ in range(episodes):
+                a["agent"].run_episode(a["env"], train=True)
+            took, cpu = time.perf_counter() - t0, time.thread_time() - c0
             steps = a["agent"].env_steps - s0
-            rows[n].append(steps / took)
+            rows[n].append(steps / cpu)
+            wall[n].append(steps / took)
+            ep_steps[n].append(steps)
             steps_total[n] += steps
+            cpu_total[n] += cpu
             parts[n]["total"] += took
             for k, t in a["timers"].items():
                 parts[n][k] += t.s - before[k]
-        print(f"repeat {r + 1}/{repeats}, env steps/s: " + ", ".join(f"{rows[n][-1]:.2f}" for n in names)
-              + "; x today: " + ", ".join(f"{rows[n][-1] / rows[names[0]][-1]:.2f}" for n in names[1:]), flush=True)
+        print(f"repeat {r + 1}/{repeats}, env steps per CPU second: " + ", ".join(f"{rows[n][-1]:.2f}" for n in names)
+              + "; x today: " + ", ".join(f"{rows[n][-1] / rows[names[0]][-1]:.2f}" for n in names[1:])
+              + "; env steps: " + ", ".join(str(ep_steps[n][-1]) for n in names), flush=True)
         if save is not None:
-            save({"speed_partial": {"repeats_done": r + 1, "steps_per_s": rows}})
+            save({"speed_partial": {"repeats_done": r + 1, "steps_per_cpu_s": rows, "env_steps": ep_steps}})
     base = np.array(rows[names[0]])
+    base_all = steps_total[names[0]] / cpu_total[names[0]]
     out = {}
-    print(f"\n{'arm':<40}{'same results':>13}{'env steps/s (median)':>22}{'x today, median [min, max]':>30}")
+    # Each update round is per episode, so an arm whose episodes end sooner pays more updates per env step: the
+    # per-repeat ratios carry that noise; the ratio of the totals weighs every env step alike.
+    print(f"\n{'arm':<40}{'same results':>13}{'env steps per CPU s':>21}{'x today: all repeats':>22}"
+          f"{'per repeat, median [min, max]':>32}{'wall env steps/s':>18}")
     for n in names:
         ratio = np.array(rows[n]) / base
+        overall = steps_total[n] / cpu_total[n]
         k = steps_total[n] / 1000
         share = {p: parts[n][p] / k for p in parts[n]}
         out[n] = {"same_results": ARMS[n][2], "env_kwargs": {**ENV_KWARGS, **ARMS[n][0]},
-                  "overrides": {**OVERRIDES, **ARMS[n][1]}, "steps_per_s": rows[n], "ratio": ratio.tolist(),
-                  "ratio_median": float(np.median(ratio)), "s_per_1000_steps": share}
-        print(f"{n:<40}{'yes' if ARMS[n][2] else 'no':>13}{np.median(rows[n]):>22.0f}"
-              f"{np.median(ratio):>13.2f}x [{ratio.min():.2f}, {ratio.max():.2f}]")
-    print("\nseconds per 1000 env steps (sum over the repeats; share of the arm's total)")
+                  "overrides": {**OVERRIDES, **ARMS[n][1]}, "steps_per_cpu_s": rows[n], "steps_per_wall_s": wall[n],
+                  "env_steps": ep_steps[n], "ratio": ratio.tolist(), "ratio_median": float(np.median(ratio)),
+                  "ratio_all": float(overall / base_all), "s_per_1000_steps": share}
+        print(f"{n:<40}{'yes' if ARMS[n][2] else 'no':>13}{overall:>21.0f}{overall / base_all:>21.2f}x"
+              f"{np.median(ratio):>19.2f}x [{ratio.min():.2f}, {ratio.max():.2f}]{np.median(wall[n]):>18.0f}")
+    print("\nwall seconds per 1000 env steps (sum over the repeats; share of the arm's total)")
     print(f"{'arm':<40}" + "".join(f"{p:>16}" for p in ("env.step", "acting", "updates", "total")))
     for n in names:
         s = out[n]["s_per_1000_steps"]
@@ -208,6 +226,7 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="2 repeats, 2 thread rounds, short rollouts")
     p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--episodes", type=int, default=3, help="training episodes per arm in each repeat")
     p.add_argument("--thread-rounds", type=int, default=4)
     p.add_argument("--skip", default="", help="comma list of sections to skip: speed, threads, dynamics")
     p.add_argument("--out", default=str(Path(__file__).resolve().parent.parent / "data" / "benchmarks"))
@@ -217,12 +236,13 @@ def main(argv=None) -> int:
     if bad:
         raise SystemExit(f"--skip {sorted(bad)} unknown; allowed: speed, threads, dynamics")
     load0 = os.getloadavg()
-    print(f"commit {train.git_commit()}, {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, "
-          f"load average {load0[0]:.1f}, {_cores()} cores", flush=True)
-    result = {}
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"ant_speed_{time.strftime('%Y%m%d-%H%M%S')}_{os.getpid()}.json"  # two sections may start together
+    sys.stdout = _Tee(sys.stdout, path.with_suffix(".txt"))   # the printed tables are the record tutorial 09 reads
+    print(f"commit {train.git_commit()}, {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, "
+          f"load average {load0[0]:.1f}, {_cores()} cores", flush=True)
+    result = {}
 
     def save(extra=None):
         path.write_text(json.dumps({
@@ -232,15 +252,31 @@ def main(argv=None) -> int:
             "torch": torch.__version__, **result, **(extra or {})}, indent=2, default=str))
 
     if "speed" not in skip:
-        result["speed"] = speed_section(2 if args.quick else args.repeats, save)
+        result["speed"] = speed_section(2 if args.quick else args.repeats, save, 1 if args.quick else args.episodes)
     if "threads" not in skip:
         result["threads"] = threads_section(2 if args.quick else args.thread_rounds)
     if "dynamics" not in skip:
         result["dynamics"] = dynamics_section(4, 30) if args.quick else dynamics_section(10, 200)
     print(f"load average at the end {os.getloadavg()[0]:.1f}")
     save()
-    print(f"wrote {path}")
+    print(f"wrote {path} and {path.with_suffix('.txt').name}")
+    sys.stdout = sys.stdout.stream
     return 0
+
+
+class _Tee:
+    """Print to the terminal and into the record's text file."""
+
+    def __init__(self, stream, path: Path):
+        self.stream, self.file = stream, open(path, "w")
+
+    def write(self, text):
+        self.stream.write(text)
+        self.file.write(text)
+        self.file.flush()
+
+    def flush(self):
+        self.stream.flush()
 
 
 if __name__ == "__main__":

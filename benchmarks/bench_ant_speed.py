@@ -240,6 +240,7 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"ant_speed_{time.strftime('%Y%m%d-%H%M%S')}_{os.getpid()}.json"  # two sections may start together
     sys.stdout = _Tee(sys.stdout, path.with_suffix(".txt"))   # the printed tables are the record tutorial 09 reads
+    print("python benchmarks/bench_ant_speed.py " + " ".join(argv if argv is not None else sys.argv[1:]))
     print(f"commit {train.git_commit()}, {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, "
           f"load average {load0[0]:.1f}, {_cores()} cores", flush=True)
     result = {}

@@ -44,7 +44,8 @@ started with is the same run: its metrics equal those of the run that never stop
 past the budget is scored on its evaluations up to the first one at or beyond the budget: the same numbers as a
 run stopped there, since no schedule in training reads the total number of steps. For each
 comparison and endpoint, the difference of means over seeds gets Welch's interval and p-value; the p-values of
-the whole family (comparisons x 2 endpoints) are adjusted by Holm's step-down method. A verdict is ``better`` /
+the whole family (comparisons x 2 endpoints) are adjusted by Holm's step-down method, a test still without data
+counting as p = 1 (so a verdict given before the family is complete stands when the rest arrive). A verdict is ``better`` /
 ``worse`` when the Holm-adjusted p is below ``1 - level`` and each arm has at least ``seeds`` finished runs,
 else ``inconclusive``. The unadjusted interval and p are shown beside the adjusted p.
 
@@ -150,17 +151,20 @@ def holm(pvalues) -> np.ndarray:
 
 def family_verdicts(pairs, level: float = 0.95, min_seeds: int = report.MIN_SEEDS) -> list[dict]:
     """The protocol over a family: ``pairs`` is a list of ``(a_values, b_values)``; returns per pair its
-    difference, Welch interval (unadjusted), p, Holm-adjusted p over the whole list, and the verdict."""
+    difference, Welch interval (unadjusted), p, Holm-adjusted p over the whole list (a pair without data counts
+    as p = 1), and the verdict."""
     rows = []
     for a, b in pairs:
         x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
         lo, hi = report.welch_diff_ci(x, y, level)
         d = float(x.mean() - y.mean()) if len(x) and len(y) else float("nan")
         rows.append({"difference": d, "lo": lo, "hi": hi, "p": welch_p(x, y), "n_a": len(x), "n_b": len(y)})
-    adjusted = holm([r["p"] for r in rows])
+    # A test without data yet counts as p = 1 (the worst case): the family is the declared one from the first run
+    # on, and since Holm's adjusted p only falls as other p-values fall, a verdict stated early is never withdrawn.
+    adjusted = holm([r["p"] if np.isfinite(r["p"]) else 1.0 for r in rows])
     alpha = 1.0 - level
     for r, ph in zip(rows, adjusted, strict=True):
-        r["p_holm"] = float(ph)
+        r["p_holm"] = float(ph) if np.isfinite(r["p"]) else float("nan")
         enough = min(r["n_a"], r["n_b"]) >= min_seeds
         if not enough or not np.isfinite(ph) or ph >= alpha:
             r["verdict"] = "inconclusive"

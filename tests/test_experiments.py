@@ -81,6 +81,20 @@ def test_family_verdicts_holm_and_the_five_seed_rule():
     assert experiments.family_verdicts([few], min_seeds=3)[0]["verdict"] == "better"
 
 
+def test_a_test_without_data_counts_as_p_one_in_the_family():
+    """Holm over the declared family: a pair still without runs is a test with p = 1, not a smaller family."""
+    weak = (np.array([0.30, 0.10, 0.25, 0.05, 0.20]), np.array([0.0, 0.1, 0.05, -0.05, 0.1]))
+    empty = (np.array([]), np.array([0.1, 0.2]))
+    alone, = experiments.family_verdicts([weak])
+    rows = experiments.family_verdicts([weak, empty, empty])
+    assert math.isnan(rows[1]["p"]) and math.isnan(rows[1]["p_holm"]) and rows[1]["verdict"] == "inconclusive"
+    assert rows[0]["p_holm"] == pytest.approx(min(1.0, 3 * alone["p"]))   # m = 3, as if both missing had p = 1
+    assert alone["verdict"] == "better" and rows[0]["verdict"] == "inconclusive"
+    # the missing tests arriving can only lower the adjusted p: a verdict given early stands
+    done = experiments.family_verdicts([weak, weak, weak])
+    assert done[0]["p_holm"] <= rows[0]["p_holm"]
+
+
 # -------------------------------------------------------------------------------------------------
 # A tiny experiment on disk
 # -------------------------------------------------------------------------------------------------

@@ -418,3 +418,73 @@ def test_polyak_update_refuses_networks_of_different_shapes():
     with pytest.raises(ValueError):  # the same parameters, one buffer more in the source
         nets.polyak_update(nn.ModuleList([nn.Linear(1, 1)]),
                            nn.ModuleList([nn.Linear(1, 1), nets.InputNorm(0, 0)]), 0.5)
+
+
+# ----------------------------------------------------------------------------- devices, dtypes, wider boxes
+# The meta device holds shapes, dtypes and devices but no data: it shows where a tensor is made on a CPU machine.
+META = torch.device("meta")
+
+
+def test_adam_fuses_on_cuda_devices_too():
+    p = nn.Parameter(torch.zeros(2))  # fused Adam accepts CPU parameters whatever device it is told
+    assert nets.adam([p], 0.01, torch.device("cuda")).defaults["fused"] is True
+
+
+def test_plumbing_makes_its_tensors_on_the_given_device():
+    out = nets.batch_tensors({"obs": np.zeros((3, 2))}, {"obs": (2,), "goal": (0,)}, META)
+    assert out["obs"].device == META and out["goal"].device == META
+    assert nets.to_tensor(np.zeros(2), META).device == META
+    assert nets.to_tensor(torch.zeros(2), META).device == META
+
+
+def test_batch_tensors_converts_the_keys_after_a_missing_empty_goal():
+    out = nets.batch_tensors({"obs": np.zeros((3, 2)), "reward": [1, 2, 3]},
+                             {"goal": (0,), "obs": (2,), "reward": ()}, CPU)
+    assert sorted(out) == ["goal", "obs", "reward"] and out["reward"].tolist() == [1.0, 2.0, 3.0]
+
+
+def test_obs_goal_arrays_checks_a_goal_given_with_goal_dim_zero_and_returns_float32_goals():
+    with pytest.raises(ValueError, match=r"goal must have shape \(0,\)"):
+        nets.obs_goal_arrays(np.zeros(2), np.zeros(3), 2, 0)
+    _, goal, _ = nets.obs_goal_arrays([0.0, 1.0], [0.5], 2, 1)  # a list: float64 for numpy
+    assert goal.dtype == np.float32
+
+
+def test_slack_critic_with_slack_one():
+    s, H = 1.0, 2.0  # the range [-(1+s)H, sH] = [-4, 2]
+    critic = _critic(q_bound=H, q_init=-0.5, q_slack=s)
+    with torch.no_grad():
+        critic.net[0].weight.zero_()
+        critic.net[0].bias.zero_()
+    obs, act, goal = torch.tensor([[1.0]]), torch.tensor([[0.5]]), torch.tensor([[2.0]])
+    x = critic.offset
+    assert critic(obs, act, goal).item() == pytest.approx(s * H - (1 + 2 * s) * H / (1 + math.exp(-x)), rel=1e-6)
+    assert critic(obs, act, goal).item() == pytest.approx(-0.5, rel=1e-6)
+
+
+def test_squashed_gaussian_splits_mean_and_log_std_in_halves_for_three_actions():
+    actor = nets.SquashedGaussianActor(1, 0, [-1.0] * 3, [1.0] * 3, hidden=())
+    _set_linear(actor.net[0], [[1.0], [2.0], [3.0], [-1.0], [-2.0], [-3.0]], [0.0] * 6)
+    mean, log_std = actor.preactivation(torch.tensor([[1.0]]), torch.zeros((1, 0)))
+    assert mean.tolist() == [[1.0, 2.0, 3.0]] and log_std.tolist() == [[-1.0, -2.0, -3.0]]
+
+
+def test_input_norm_keeps_its_sums_of_squares_in_float64():
+    norm = nets.InputNorm(2, 1)
+    assert norm.obs_m2.dtype == torch.float64 and norm.goal_m2.dtype == torch.float64
+    assert norm.obs_mean.dtype == torch.float64 and norm.count.dtype == torch.float64
+
+
+def test_squashed_gaussian_draws_its_noise_on_the_means_device_and_dtype():
+    actor = nets.SquashedGaussianActor(1, 0, [-1.0, -1.0], [1.0, 1.0], hidden=()).double()
+    with torch.no_grad():
+        actor.net[0].weight.zero_()
+        actor.net[0].bias.zero_()  # mean 0, std 1: u is the noise itself
+    obs, goal = torch.zeros((3, 1), dtype=torch.float64), torch.zeros((3, 0), dtype=torch.float64)
+    action, _ = actor(obs, goal, generator=torch.Generator().manual_seed(0))
+    eps = torch.randn((3, 2), generator=torch.Generator().manual_seed(0), dtype=torch.float64)
+    assert action.dtype == torch.float64
+    torch.testing.assert_close(action, torch.tanh(eps), rtol=0, atol=0)
+    meta = nets.SquashedGaussianActor(1, 0, [-1.0, -1.0], [1.0, 1.0], hidden=()).to(META)
+    action, log_prob = meta(torch.zeros((3, 1), device=META), torch.zeros((3, 0), device=META))
+    assert action.device == META and log_prob.device == META and log_prob.shape == (3,)

@@ -14,7 +14,8 @@ selection of this run. Each set of modules has a directory of its own (``build/m
 since mutmut starts over when the test selection changes; mutmut keeps its results there (``mutants/``) and tries
 each mutant once, so a stopped run continues where it stopped; ``--fresh`` starts over.
 
-Each mutant runs only the tests that executed its function in mutmut's first (stats) run, on ``--max-children``
+A module's run takes every mutant of it, or those of the functions ``FUNCTIONS`` names (``hac``: its pure
+helpers; mutmut runs named mutants again, so a stopped run of these starts over). Each mutant runs only the tests that executed its function in mutmut's first (stats) run, on ``--max-children``
 processes (default 1: the machines are shared).
 
 After a run, each module's counts, its tests, the wall time and the load average during the run go into
@@ -35,6 +36,7 @@ a loaded machine raise it.
 from __future__ import annotations
 
 import argparse
+import fnmatch
 import json
 import os
 import shutil
@@ -55,6 +57,15 @@ REPORT = ROOT / "data" / "benchmarks" / "mutation.md"
 #: the maths modules (hrl_edu/NAME.py)
 MODULES = ["her", "hac", "ddpg", "sac", "nets", "fast_update", "shaping", "curriculum", "curiosity",
            "regularisation", "rchac", "report", "envs/adapter", "diagnostics", "exercises"]
+#: the mutants a module's run takes, as globs of mutmut's names (default: all of them), and why
+FUNCTIONS = {"hac": ([f"x_{f}__mutmut_*" for f in ("default_time_scales", "goal_reward", "hindsight_action",
+                                                      "subgoal_penalty", "hindsight_goal_transitions",
+                                                      "window_goal_indices", "buffer_capacity")]
+                     + ["xǁHACConfigǁ*"],
+                     "its pure helpers, `default_time_scales`, `HACConfig`'s checks and the transition maths "
+                     "(`goal_reward`, `hindsight_action`, `subgoal_penalty`, `hindsight_goal_transitions`, "
+                     "`window_goal_indices`, `buffer_capacity`); the `HAC` class, `episode_transitions`, the input "
+                     "checks and the registration need an agent built or trained")}
 #: what mutmut's statuses mean here
 KILLED = {"killed", "caught by type check", "timeout", "segfault"}
 SURVIVED = {"survived", "no tests"}
@@ -92,7 +103,9 @@ def results(work: Path) -> dict[str, dict[str, str]]:
     for meta in sorted((work / "mutants" / "hrl_edu").rglob("*.py.meta")):
         module = meta.relative_to(work / "mutants" / "hrl_edu").as_posix()[: -len(".py.meta")]
         codes = json.loads(meta.read_text())["exit_code_by_key"]
-        out[module] = {k: status_by_exit_code[v] for k, v in codes.items()}
+        globs = FUNCTIONS.get(module, (["*"], ""))[0]
+        out[module] = {k: status_by_exit_code[v] for k, v in codes.items()
+                       if any(fnmatch.fnmatchcase(k.rsplit(".", 1)[-1], g) for g in globs)}
     return out
 
 
@@ -176,8 +189,6 @@ def _verify_worker(work: Path, names: list[str], tests: list[str], timeout: int 
 
 def verify(work: Path, modules: list[str], tests: list[str], only: tuple[str, ...] = ("*",), timeout: int = 120) -> None:
     """Run ``tests`` against every survivor of ``modules`` whose name matches a glob of ``only``; record the kills."""
-    import fnmatch
-
     res = results(work)
     names = [k for m in modules for k, s in res.get(m, {}).items()
              if s in SURVIVED and any(fnmatch.fnmatchcase(k.rsplit(".", 1)[-1], g) for g in only)]
@@ -312,6 +323,8 @@ def render(record: dict) -> str:
         k = counts(e)
         out += [f"## {module}", "", f"Tests: {' '.join(f'`{t}`' for t in e.get('tests', [])) or 'the fast tests'}.",
                 ""]
+        if module in FUNCTIONS:
+            out += [f"Mutated: {FUNCTIONS[module][1]}.", ""]
         if e.get("not_run"):
             out += [f"{e['not_run']} of its {e['mutants']} mutants were not run (the run was stopped).", ""]
         for s in e.get("runs", []):
@@ -384,6 +397,7 @@ def main(argv=None) -> int:
         return 0
     if args.verify:
         verify(work, args.modules, args.verify, args.only, args.timeout)
+        record = load_record()
     elif not args.report_only:
         run = None
         if not args.record_only:
@@ -392,7 +406,9 @@ def main(argv=None) -> int:
             _stage(work, args.modules, args.tests)
             env = {**os.environ, "HRL_EDU_BUDGET": "smoke", "PYTHONPATH": ""}
             start = time.time()
-            names = [f"hrl_edu.{m.replace('/', '.')}.*" for m in args.modules]
+            # mutmut runs every named mutant again, and skips those with a result only when none is named
+            names = [f"hrl_edu.{m.replace('/', '.')}.{g}" for m in args.modules
+                     for g in FUNCTIONS.get(m, (["*"], ""))[0]] if any(m in FUNCTIONS for m in args.modules) else []
             with LoadSampler() as load:
                 subprocess.run([sys.executable, "-m", "mutmut", "run", "--max-children", str(args.max_children),
                                 *names], cwd=work, env=env, check=False)

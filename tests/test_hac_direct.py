@@ -211,3 +211,35 @@ def test_buffer_capacity_per_level_with_hac_goals_and_three_levels():
     assert hac.buffer_capacity(1, tiny) == 5 * 4  # never below one worst-case attempt, H (2 + n_g)
     with pytest.raises(ValueError, match="one H per level"):
         hac.buffer_capacity(0, HACConfig(levels=3, time_scales=(10, 10)))
+
+
+def test_hindsight_goal_transitions_defaults_are_future_with_four_goals_and_hac_with_two():
+    ag = np.arange(3.0)[:, None]
+    out = hac.hindsight_goal_transitions(ag, _reward, np.random.default_rng(0))
+    assert out["row"].tolist() == [0] * 4 + [1] * 4 + [2] * 4
+    assert np.all(out["goal"][:, 0] >= out["row"])  # future goals
+    out = hac.hindsight_goal_transitions(ag, _reward, np.random.default_rng(0), "hac")
+    assert out["row"].tolist() == [0, 1, 2] * 2
+
+
+def test_hindsight_goal_transitions_hand_reward_fn_float32_goals():
+    seen = []
+
+    def reward(achieved, desired, info=None):
+        seen.append((achieved.dtype, desired.dtype))
+        return _reward(achieved, desired)
+
+    ag = np.array([[0.0], [1.0]])  # float64 in
+    for strategy in ("future", "hac"):
+        hac.hindsight_goal_transitions(ag, reward, np.random.default_rng(0), strategy, 2, 2)
+    assert seen and all(s == (np.float32, np.float32) for s in seen)
+
+
+def test_hindsight_goal_transitions_of_one_transition_and_one_goal():
+    out = hac.hindsight_goal_transitions(np.array([[5.0]]), _reward, np.random.default_rng(0), "future", 1)
+    assert out["row"].tolist() == [0] and out["goal"].tolist() == [[5.0]]
+    assert out["reward"].tolist() == [0.0] and out["terminated"].tolist() == [1.0]
+
+
+def test_subgoal_radius_below_one_is_allowed():
+    assert HACConfig(subgoal_radius=0.5).subgoal_radius == 0.5

@@ -264,3 +264,7 @@ def test_linear_layers_takes_only_linear_relu_stacks_with_biases():
                 nn.Sequential(nn.Linear(2, 3), nn.Tanh(), nn.Linear(3, 1)),
                 nn.Linear(2, 3)):
         assert fast_update.linear_layers(seq) is None, seq
+
+
+def test_sac_with_a_fixed_temperature():
+    _agree(lambda fast: _sac(fast, autotune=False, alpha_init=0.2))

@@ -42,6 +42,8 @@ from hrl_edu.envs.ant import INITIAL_QPOS
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_ant_cost import _Timer  # noqa: E402  (the same per-call timer as the cost profile)
 
+ROOT = Path(__file__).resolve().parent.parent
+
 #: the chosen set-up (attribution.yaml, arm c_hac_time_scales)
 ENV_KWARGS = {"body": "heavy", "subgoal": "xy"}
 OVERRIDES = {"ddpg.normalise_inputs": "true", "l0_goal_horizon": "100", "time_scales": "25,20",
@@ -229,7 +231,7 @@ def main(argv=None) -> int:
     p.add_argument("--episodes", type=int, default=3, help="training episodes per arm in each repeat")
     p.add_argument("--thread-rounds", type=int, default=4)
     p.add_argument("--skip", default="", help="comma list of sections to skip: speed, threads, dynamics")
-    p.add_argument("--out", default=str(Path(__file__).resolve().parent.parent / "data" / "benchmarks"))
+    p.add_argument("--out", default=str(ROOT / "data" / "benchmarks"))
     args = p.parse_args(argv)
     skip = set(filter(None, args.skip.split(",")))
     bad = skip - {"speed", "threads", "dynamics"}
@@ -260,7 +262,8 @@ def main(argv=None) -> int:
         result["dynamics"] = dynamics_section(4, 30) if args.quick else dynamics_section(10, 200)
     print(f"load average at the end {os.getloadavg()[0]:.1f}")
     save()
-    print(f"wrote {path} and {path.with_suffix('.txt').name}")
+    shown = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path.name   # no machine path in the record
+    print(f"wrote {shown} and {path.with_suffix('.txt').name}")
     sys.stdout = sys.stdout.stream
     return 0
 

@@ -23,8 +23,8 @@ notes: "CHAC's min-max range freezes once a level's buffer has been filled, whil
   loss is in what the levels learn about reaching the goal, a candidate reason this sweep does not test on its own.
   With the window normalisation r_c keeps moving (level 0's 10%-90% at the end about -0.98 to -0.57) but its mean
   is about -0.82, so most of it is again a constant offset and a success still earns half of HAC's gap over a miss;
-  worse than HAC before Holm's adjustment, inconclusive after it while the shuffled control's tests are still
-  without data (each counts as p = 1 until then). Seeds of one arm may come from different commits of the same code path; each run's config.json names its commit."
+  worse than HAC before Holm's adjustment and inconclusive after it over the family of 8 (adjusted p 0.050 and
+  0.077); both controls, matched and shuffled, are inconclusive against it. Seeds of one arm may come from different commits of the same code path; each run's config.json names its commit."
 instruments: [l0_curiosity_p10, l0_curiosity_mean, l0_curiosity_p90, l1_curiosity_p10, l1_curiosity_p90, l1_subgoal_success]
 protocol:
   metric: eval_success_rate

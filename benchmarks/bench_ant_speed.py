@@ -241,7 +241,12 @@ def main(argv=None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"ant_speed_{time.strftime('%Y%m%d-%H%M%S')}_{os.getpid()}.json"  # two sections may start together
-    sys.stdout = _Tee(sys.stdout, path.with_suffix(".txt"))   # the printed tables are the record tutorial 09 reads
+    with _Tee(path.with_suffix(".txt")):   # the printed tables are the record tutorial 09 reads
+        return _main(args, skip, load0, path, argv)
+
+
+def _main(args, skip: set, load0: tuple, path: Path, argv) -> int:
+    """The sections, printed inside the record's tee."""
     print("python benchmarks/bench_ant_speed.py " + " ".join(argv if argv is not None else sys.argv[1:]))
     print(f"commit {train.git_commit()}, {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, "
           f"load average {load0[0]:.1f}, {_cores()} cores", flush=True)
@@ -264,15 +269,23 @@ def main(argv=None) -> int:
     save()
     shown = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path.name   # no machine path in the record
     print(f"wrote {shown} and {path.with_suffix('.txt').name}")
-    sys.stdout = sys.stdout.stream
     return 0
 
 
 class _Tee:
-    """Print to the terminal and into the record's text file."""
+    """While open, print to the terminal and into the record's text file (closed, and stdout restored, on exit)."""
 
-    def __init__(self, stream, path: Path):
-        self.stream, self.file = stream, open(path, "w")
+    def __init__(self, path: Path):
+        self.path = path
+
+    def __enter__(self):
+        self.stream, self.file = sys.stdout, open(self.path, "w")
+        sys.stdout = self
+        return self
+
+    def __exit__(self, *exc):
+        sys.stdout = self.stream
+        self.file.close()
 
     def write(self, text):
         self.stream.write(text)

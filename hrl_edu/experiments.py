@@ -339,9 +339,13 @@ def _seed_of(run: Path) -> int | None:
     return int(m.group(1)) if m else None
 
 
-def _budgets(spec: dict, folder: Path) -> dict[str, int]:
-    """sweep -> its budget: protocol.budget (one for all, or per sweep), else the sweep spec's (or manifest's) steps."""
+def _budgets(spec: dict, folder: Path, _seen: frozenset = frozenset()) -> dict[str, int]:
+    """sweep -> its budget: protocol.budget (one for all, or per sweep), else the sweep spec's (or manifest's) steps.
+
+    Two experiments may each read the other's runs (``from``); ``_seen`` stops the lookup going round that loop.
+    """
     budget = spec["protocol"].get("budget")
+    _seen = _seen | {folder.resolve()}
     out = {}
     for sname, sw in spec["sweeps"].items():
         b = budget.get(sname) if isinstance(budget, dict) else budget
@@ -352,8 +356,8 @@ def _budgets(spec: dict, folder: Path) -> dict[str, int]:
         if b is None and "from" in sw:  # the experiment that made these runs knows their budget
             src, src_folder = read_spec(sw["from"])
             same = [k for k, v in src["sweeps"].items() if v["runs"] == sw["runs"]]
-            if same:
-                b = _budgets(src, src_folder)[same[0]]
+            if same and src_folder.resolve() not in _seen:
+                b = _budgets(src, src_folder, _seen)[same[0]]
         if b is None and (ROOT / sw["runs"] / "manifest.json").exists():
             b = json.loads((ROOT / sw["runs"] / "manifest.json").read_text())["spec"]["steps"]
         if b is None:

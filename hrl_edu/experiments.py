@@ -339,31 +339,31 @@ def _seed_of(run: Path) -> int | None:
     return int(m.group(1)) if m else None
 
 
-def _budgets(spec: dict, folder: Path, _seen: frozenset = frozenset()) -> dict[str, int]:
-    """sweep -> its budget: protocol.budget (one for all, or per sweep), else the sweep spec's (or manifest's) steps.
+def _budgets(spec: dict, folder: Path) -> dict[str, int]:
+    """sweep -> its budget: protocol.budget (one for all, or per sweep), else the sweep spec's (or manifest's) steps."""
+    return {sname: _sweep_budget(spec, folder, sname, frozenset()) for sname in spec["sweeps"]}
 
-    Two experiments may each read the other's runs (``from``); ``_seen`` stops the lookup going round that loop.
-    """
+
+def _sweep_budget(spec: dict, folder: Path, sname: str, seen: frozenset) -> int:
+    """One sweep's budget. Two experiments may each read the other's runs (``from``): ``seen`` holds the experiments
+    already asked, so the lookup never goes round that loop."""
     budget = spec["protocol"].get("budget")
-    _seen = _seen | {folder.resolve()}
-    out = {}
-    for sname, sw in spec["sweeps"].items():
-        b = budget.get(sname) if isinstance(budget, dict) else budget
-        if b is None and "spec" in sw:
-            from hrl_edu import sweep
+    sw = spec["sweeps"][sname]
+    b = budget.get(sname) if isinstance(budget, dict) else budget
+    if b is None and "spec" in sw:
+        from hrl_edu import sweep
 
-            b = sweep.load_spec(folder / sw["spec"], check=False).steps
-        if b is None and "from" in sw:  # the experiment that made these runs knows their budget
-            src, src_folder = read_spec(sw["from"])
-            same = [k for k, v in src["sweeps"].items() if v["runs"] == sw["runs"]]
-            if same and src_folder.resolve() not in _seen:
-                b = _budgets(src, src_folder, _seen)[same[0]]
-        if b is None and (ROOT / sw["runs"] / "manifest.json").exists():
-            b = json.loads((ROOT / sw["runs"] / "manifest.json").read_text())["spec"]["steps"]
-        if b is None:
-            raise ExperimentError(f"{folder / 'spec.yaml'}: sweep {sname!r} has no budget: set protocol.budget")
-        out[sname] = int(b)
-    return out
+        b = sweep.load_spec(folder / sw["spec"], check=False).steps
+    if b is None and "from" in sw:  # the experiment that made these runs knows their budget
+        src, src_folder = read_spec(sw["from"])
+        same = [k for k, v in src["sweeps"].items() if v["runs"] == sw["runs"]]
+        if same and src_folder.resolve() not in seen:
+            b = _sweep_budget(src, src_folder, same[0], seen | {folder.resolve()})
+    if b is None and (ROOT / sw["runs"] / "manifest.json").exists():
+        b = json.loads((ROOT / sw["runs"] / "manifest.json").read_text())["spec"]["steps"]
+    if b is None:
+        raise ExperimentError(f"{folder / 'spec.yaml'}: sweep {sname!r} has no budget: set protocol.budget")
+    return int(b)
 
 
 def _arm_runs(spec: dict, folder: Path) -> dict[str, tuple[str, list[Path]]]:

@@ -265,3 +265,24 @@ def test_a_warm_restarted_run_is_another_arm_but_an_exact_resume_counts(tiny):
     # a warm restart after the budget (a run extended later) does not change what it measured at the budget
     (run / "config.json").write_text(json.dumps({"commit": "abc1234", "warm_restarts": [{"env_steps": 5000}]}))
     assert 0 in experiments.load_experiment("tiny").scores["new"]["seeds"].tolist()
+
+
+def test_two_experiments_reading_each_others_runs_find_each_budget(tmp_path, monkeypatch):
+    """'from' points both ways (a base arm shared by two experiments): each budget comes from the sweep that made
+    the runs, and the lookup does not go round the loop."""
+    monkeypatch.setattr(experiments, "ROOT", tmp_path)
+    monkeypatch.setattr(experiments, "EXPERIMENTS", tmp_path / "experiments")
+    for me, other, steps in (("one", "two", 4000), ("two", "one", 3000)):
+        folder = tmp_path / "experiments" / me
+        folder.mkdir(parents=True)
+        (folder / f"{me}.yaml").write_text(f"name: {me}\nalgo: hac\nenv: PointReach-v0\nsteps: {steps}\nseeds: 5\n"
+                                           f"configs:\n  - {{arm: {me}}}\n")
+        (folder / "spec.yaml").write_text(
+            f"name: {me}\nquestion: q\nsweeps:\n  own: {{spec: {me}.yaml, runs: data/{me}}}\n"
+            f"  other: {{runs: data/{other}, from: {other}}}\narms:\n  {me}: own/{me}\n  {other}: other/{other}\n"
+            f"protocol:\n  metric: eval_success_rate\n  seeds: 5\n  last: 3\n  comparisons:\n    - [{me}, {other}]\n")
+        for s in range(5):
+            _run(tmp_path / "data" / me / f"{me}_s{s}", [0.1, 0.5, 0.9, 0.9], step=steps // 4)
+    exp = experiments.load_experiment("one")
+    assert experiments._budgets(exp.spec, tmp_path / "experiments" / "one") == {"own": 4000, "other": 3000}
+    assert len(exp.scores["two"]["sustained"]) == 5 and len(exp.scores["one"]["sustained"]) == 5

@@ -642,6 +642,37 @@ def plot(exp: Experiment, path: Path | None = None) -> Path | None:
     return path
 
 
+def plot_scores(exp: Experiment, arms: list[str] | None = None, axes=None):
+    """Each finished seed's two protocol scores, one row per arm: the sustained score (filled dot) in the left
+    panel, the mean over evaluations (open dot) in the right, the arm's mean as a bar. An arm with fewer than the
+    protocol's seeds is drawn in grey: no verdict can use it yet. Returns the figure."""
+    import matplotlib.pyplot as plt
+
+    arms = list(arms or exp.arms)
+    if axes is None:
+        fig, axes = plt.subplots(1, 2, figsize=(10, 0.45 * len(arms) + 1.2), sharey=True, constrained_layout=True)
+    fig = axes[0].figure
+    for ax, ep, fill in zip(axes, ENDPOINTS, (True, False), strict=True):
+        for y, arm in enumerate(arms):
+            v = np.asarray(exp.scores[arm][ep], dtype=float)
+            colour = "tab:blue" if len(v) >= exp.protocol["seeds"] else "0.6"
+            dy = 0.08 * (np.arange(len(v)) - (len(v) - 1) / 2)   # seeds side by side, so equal scores stay visible
+            ax.scatter(v, y + dy, s=28, color=colour if fill else "none", edgecolors=colour, zorder=3)
+            if len(v):
+                ax.plot([v.mean()] * 2, [y - 0.3, y + 0.3], color=colour, lw=2)
+        ax.set_title(f"{'sustained (mean of the last ' + str(exp.protocol['last']) + ')' if ep == 'sustained' else 'mean over evaluations'}",
+                     fontsize=9)
+        ax.set_xlabel(exp.protocol["metric"].replace("_", " "))
+        if "success" in exp.protocol["metric"] and not exp.protocol.get("offset"):
+            ax.set_xlim(-0.03, 1.03)
+        ax.grid(axis="x", alpha=0.3)
+    axes[0].set_yticks(range(len(arms)), [f"{a} ({len(exp.scores[a]['sustained'])})" for a in arms], fontsize=8)
+    axes[0].invert_yaxis()
+    fig.suptitle(f"{exp.name}: one dot per finished seed (seeds in brackets; grey: fewer than "
+                 f"{exp.protocol['seeds']})", fontsize=9)
+    return fig
+
+
 def readme(exp: Experiment, figure: Path | None = None) -> str:
     """The experiment's README.md text, made from its runs."""
     name, spec, p = exp.name, exp.spec, exp.protocol

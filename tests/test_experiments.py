@@ -286,3 +286,20 @@ def test_two_experiments_reading_each_others_runs_find_each_budget(tmp_path, mon
     exp = experiments.load_experiment("one")
     assert experiments._budgets(exp.spec, tmp_path / "experiments" / "one") == {"own": 4000, "other": 3000}
     assert len(exp.scores["two"]["sustained"]) == 5 and len(exp.scores["one"]["sustained"]) == 5
+
+
+def test_plot_scores_draws_each_finished_seed_and_greys_an_arm_short_of_seeds(tiny):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    exp = experiments.load_experiment("tiny")
+    fig = experiments.plot_scores(exp)
+    left, right = fig.axes
+    dots = [c for c in left.collections]
+    assert [len(c.get_offsets()) for c in dots] == [5, 5]          # the seed cut short is not drawn
+    np.testing.assert_allclose(sorted(dots[0].get_offsets()[:, 0]), sorted(exp.scores["new"]["sustained"]))
+    np.testing.assert_allclose(sorted(right.collections[1].get_offsets()[:, 0]), sorted(exp.scores["old"]["mean"]))
+    assert [t.get_text() for t in left.get_yticklabels()] == ["new (5)", "old (5)"]
+    (tiny / "experiments" / "tiny" / "spec.yaml").write_text(SPEC.replace("seeds: 5\n  last", "seeds: 6\n  last"))
+    fig = experiments.plot_scores(experiments.load_experiment("tiny"))
+    assert tuple(fig.axes[0].collections[0].get_edgecolors()[0][:3]) == pytest.approx((0.6, 0.6, 0.6))

@@ -431,7 +431,7 @@ class HACReg(_hac.HAC):
                 s, g = torch.as_tensor(states[i:i + 8192]), torch.as_tensor(goals[i:i + 8192])
                 a = learner.actor(s, g)
                 a = a[0] if isinstance(a, tuple) else a
-                q = learner.critic(s, g, a)
+                q = learner.critic(obs=s, action=a, goal=g)   # by name: goal and action often share a size
                 q = q[0] if isinstance(q, tuple) else q
                 out.append(q.reshape(-1).numpy())
         return np.concatenate(out) if out else np.zeros(0)

@@ -102,7 +102,10 @@ def test_critic_ranking_anchors_the_highest_valued_states(monkeypatch):
     learner = agent.levels[-1].learner
     with torch.no_grad():
         s, g = torch.as_tensor(states[:5]), torch.as_tensor(goals[:5])
-        q = learner.critic(s, g, learner.actor(s, g)).reshape(-1).numpy()
+        pi = learner.actor(s, g)
+        q = learner.critic.forward(obs=s, action=pi, goal=g).reshape(-1).numpy()
+        swapped = learner.critic.forward(obs=s, action=g, goal=pi).reshape(-1).numpy()
+    assert not np.allclose(q, swapped, rtol=1e-3)   # goal and action are both 2-D here: only the order tells them apart
     np.testing.assert_allclose(agent.top_values(states[:5], goals[:5]), q, rtol=1e-5)
 
 

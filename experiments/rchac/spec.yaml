@@ -59,3 +59,8 @@ protocol:
     - [Causal_hac-reg, Causal_hac]      # Causal: the learned space without curiosity
     - [Causal_chac, Causal_hac]         # Causal: curiosity in the hand-designed space
     - [Causal_rchac, Causal_hac]        # Causal: both changes together
+notes: "Every rchac arm here ranked the anchored states by the top critic with the goal and the action in each other's
+  places: the critic ranking (`HACReg.top_values`) called `critic(s, g, a)` where the critic takes (obs, action, goal), and both
+  are 2-D here, so nothing failed. It was found by mutation testing and fixed in rchac.top_values; these runs were
+  made before the fix, so their numbers measure a ranking by that swapped value, not by Q. The hac-reg arms rank by
+  the triplet loss and are not affected. A rerun at the fixed code would be another arm."

@@ -15,7 +15,7 @@ since mutmut starts over when the test selection changes; mutmut keeps its resul
 each mutant once, so a stopped run continues where it stopped; ``--fresh`` starts over.
 
 A module's run takes every mutant of it, or those of the functions ``FUNCTIONS`` names (``hac``: its pure
-helpers; mutmut runs named mutants again, so a stopped run of these starts over). Each mutant runs only the tests that executed its function in mutmut's first (stats) run, on ``--max-children``
+helpers; ``rchac``: all but its registration; mutmut runs named mutants again, so a stopped run of these starts over). Each mutant runs only the tests that executed its function in mutmut's first (stats) run, on ``--max-children``
 processes (default 1: the machines are shared).
 
 After a run, each module's counts, its tests, the wall time and the load average during the run go into
@@ -65,7 +65,10 @@ FUNCTIONS = {"hac": ([f"x_{f}__mutmut_*" for f in ("default_time_scales", "goal_
                      "its pure helpers, `default_time_scales`, `HACConfig`'s checks and the transition maths "
                      "(`goal_reward`, `hindsight_action`, `subgoal_penalty`, `hindsight_goal_transitions`, "
                      "`window_goal_indices`, `buffer_capacity`); the `HAC` class, `episode_transitions`, the input "
-                     "checks and the registration need an agent built or trained")}
+                     "checks and the registration need an agent built or trained"),
+             "rchac": (["xǁHACRegConfigǁ*", "xǁHACRegǁ*", "xǁRCHACǁ*"],
+                       "`HACRegConfig`'s checks and every method of `HACReg` and `RCHAC`; not `_specs`, the "
+                       "registration: it runs once at import, before any test, so no test reaches its mutants")}
 #: what mutmut's statuses mean here
 KILLED = {"killed", "caught by type check", "timeout", "segfault"}
 SURVIVED = {"survived", "no tests"}

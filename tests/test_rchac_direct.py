@@ -545,10 +545,11 @@ class _TopActor:
 
 
 class _TopCritic:
-    """A tuple of twin values; the first is the sum of every input (so which input is which does not matter)."""
+    """A tuple of twin values in the critic's signature; the first weighs each input differently, so a call with two
+    inputs swapped gives another value."""
 
-    def __call__(self, s, x, y):
-        q = s.sum(1) + x.sum(1) + y.sum(1)
+    def __call__(self, obs, action, goal):
+        q = obs.sum(1) + 2 * action.sum(1) + 3 * goal.sum(1)
         return q, q - 100
 
 
@@ -565,8 +566,8 @@ def test_top_values_read_the_top_levels_first_action_and_first_value_in_chunks()
     states = rng.normal(size=(8200, 4)).astype(np.float32)  # more than one chunk of 8192
     goals = rng.normal(size=(8200, 2)).astype(np.float32)
     q = agent.top_values(states, goals)
-    # s.sum + g.sum + a.sum with a = 2 s_:2 + g
-    expected = states.sum(1) + goals.sum(1) + (2 * states[:, :2] + goals).sum(1)
+    # s.sum + 2 a.sum + 3 g.sum with a = 2 s_:2 + g
+    expected = states.sum(1) + 2 * (2 * states[:, :2] + goals).sum(1) + 3 * goals.sum(1)
     assert q.shape == (8200,)
     np.testing.assert_allclose(q, expected, rtol=1e-5, atol=1e-5)
     assert agent.top_values(np.zeros((0, 4), np.float32), np.zeros((0, 2), np.float32)).shape == (0,)

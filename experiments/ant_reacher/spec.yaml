@@ -25,7 +25,9 @@ protocol:
   metric: eval_success_rate
   seeds: 5
   last: 3
-  target: {arm: h_fast_physics_batch256, score: 0.8, seeds: 4}
+  target:
+    - {arm: c_hac_time_scales, score: 0.8, seeds: 4}
+    - {arm: h_fast_physics_batch256, score: 0.8, seeds: 4}
   comparisons:
     - [h_fast_physics_batch256, a_levy]
     - [h_fast_physics_batch256, h_b_time_scales_50_10]

@@ -652,6 +652,7 @@ def plot_scores(exp: Experiment, arms: list[str] | None = None, axes=None):
     if axes is None:
         fig, axes = plt.subplots(1, 2, figsize=(10, 0.45 * len(arms) + 1.2), sharey=True, constrained_layout=True)
     fig = axes[0].figure
+    titles = {"sustained": f"sustained (mean of the last {exp.protocol['last']})", "mean": "mean over evaluations"}
     for ax, ep, fill in zip(axes, ENDPOINTS, (True, False), strict=True):
         for y, arm in enumerate(arms):
             v = np.asarray(exp.scores[arm][ep], dtype=float)
@@ -660,8 +661,7 @@ def plot_scores(exp: Experiment, arms: list[str] | None = None, axes=None):
             ax.scatter(v, y + dy, s=28, color=colour if fill else "none", edgecolors=colour, zorder=3)
             if len(v):
                 ax.plot([v.mean()] * 2, [y - 0.3, y + 0.3], color=colour, lw=2)
-        ax.set_title(f"{'sustained (mean of the last ' + str(exp.protocol['last']) + ')' if ep == 'sustained' else 'mean over evaluations'}",
-                     fontsize=9)
+        ax.set_title(titles[ep], fontsize=9)
         ax.set_xlabel(exp.protocol["metric"].replace("_", " "))
         if "success" in exp.protocol["metric"] and not exp.protocol.get("offset"):
             ax.set_xlim(-0.03, 1.03)

@@ -295,7 +295,7 @@ def test_plot_scores_draws_each_finished_seed_and_greys_an_arm_short_of_seeds(ti
     exp = experiments.load_experiment("tiny")
     fig = experiments.plot_scores(exp)
     left, right = fig.axes
-    dots = [c for c in left.collections]
+    dots = left.collections
     assert [len(c.get_offsets()) for c in dots] == [5, 5]          # the seed cut short is not drawn
     np.testing.assert_allclose(sorted(dots[0].get_offsets()[:, 0]), sorted(exp.scores["new"]["sustained"]))
     np.testing.assert_allclose(sorted(right.collections[1].get_offsets()[:, 0]), sorted(exp.scores["old"]["mean"]))
@@ -303,3 +303,17 @@ def test_plot_scores_draws_each_finished_seed_and_greys_an_arm_short_of_seeds(ti
     (tiny / "experiments" / "tiny" / "spec.yaml").write_text(SPEC.replace("seeds: 5\n  last", "seeds: 6\n  last"))
     fig = experiments.plot_scores(experiments.load_experiment("tiny"))
     assert tuple(fig.axes[0].collections[0].get_edgecolors()[0][:3]) == pytest.approx((0.6, 0.6, 0.6))
+
+
+def test_two_experiments_naming_each_other_as_the_maker_of_the_same_runs_get_a_clear_error(tmp_path, monkeypatch):
+    """A loop of 'from' with no sweep file and no manifest on the way: an error naming the sweep, not a recursion."""
+    monkeypatch.setattr(experiments, "ROOT", tmp_path)
+    monkeypatch.setattr(experiments, "EXPERIMENTS", tmp_path / "experiments")
+    for me, other in (("one", "two"), ("two", "one")):
+        folder = tmp_path / "experiments" / me
+        folder.mkdir(parents=True)
+        (folder / "spec.yaml").write_text(
+            f"name: {me}\nquestion: q\nsweeps:\n  shared: {{runs: data/shared, from: {other}}}\narms:\n  a: shared/a\n"
+            "protocol:\n  metric: eval_success_rate\n  seeds: 5\n  last: 3\n  comparisons: []\n")
+    with pytest.raises(experiments.ExperimentError, match="sweep 'shared' has no budget"):
+        experiments._budgets(experiments.read_spec("one")[0], tmp_path / "experiments" / "one")

@@ -13,9 +13,15 @@ wherever the package is installed)::
     measured:
       data: data/seed_tasks/ant_reacher_ablation   # the sweep (or directory of runs) that measured it
       config: time_scales=25-20                    # its runs are the directories <config>_s<seed>
+    attributed:                                # optional: what each change from the published method is worth
+      - {change: 200 level-0 updates per episode (HAC 40), experiment: ant_reacher,
+         with: h_fast_physics_batch256, without: h_f_40_updates}
 
 The measured result is never written in the file: ``hrl-edu recipes`` computes it from those runs' metrics.csv
-(:func:`summarise_runs`), so it cannot drift from the data. The runs live in the repository's ``data/``, which a
+(:func:`summarise_runs`), so it cannot drift from the data. Nor is an attribution: each ``attributed`` entry names a comparison
+``with - without`` of an experiment's spec (``experiments/<name>/spec.yaml``), and the listing prints that
+experiment's answer (:func:`contributions`: its sustained difference, Welch interval and Holm verdict within the
+experiment's own family), so a recipe called "HAC plus ..." shows what each "plus" measured. The runs live in the repository's ``data/``, which a
 wheel does not ship: without them the listing says so.
 
 The *sustained score* of a run is the mean of its last three evaluations' greedy success: one 20-episode evaluation
@@ -29,7 +35,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 RECIPE_DIR = Path(__file__).resolve().parent / "settings" / "recipes"
-KEYS = ("what", "algo", "env", "env_kwargs", "preset", "overrides", "steps", "measured")
+KEYS = ("what", "algo", "env", "env_kwargs", "preset", "overrides", "steps", "measured", "attributed")
+#: the keys of one ``attributed`` entry
+ATTRIBUTED_KEYS = ("change", "experiment", "with", "without")
 REQUIRED = ("what", "algo", "env", "steps", "measured")
 #: evaluations a sustained score averages
 LAST = 3
@@ -46,6 +54,8 @@ class Recipe:
     env_kwargs: dict = field(default_factory=dict)
     preset: str | None = None
     overrides: dict = field(default_factory=dict)
+    attributed: list = field(default_factory=list)
+    """each change's comparison: ``{change, experiment, with, without}`` (see :func:`contributions`)"""
 
     def set_pairs(self) -> dict[str, str]:
         """The overrides as ``--set`` strings (a list becomes ``a,b``, a bool ``true``/``false``)."""
@@ -80,6 +90,14 @@ def load(name: str) -> Recipe:
         raise ValueError(f"recipe {name}: missing keys {missing}")
     if not {"data", "config"} <= set(data["measured"] or {}):
         raise ValueError(f"recipe {name}: measured needs data (a directory of runs) and config (their label)")
+    attributed = data.get("attributed") or []
+    if not isinstance(attributed, list):
+        raise ValueError(f"recipe {name}: attributed is a list of {{{', '.join(ATTRIBUTED_KEYS)}}}; got {attributed!r}")
+    for i, entry in enumerate(attributed):
+        if not isinstance(entry, dict) or set(entry) != set(ATTRIBUTED_KEYS):
+            got = sorted(entry) if isinstance(entry, dict) else repr(entry)
+            raise ValueError(f"recipe {name}: attributed[{i}] needs exactly the keys {', '.join(ATTRIBUTED_KEYS)}; "
+                             f"got {got}")
     return Recipe(name=name, **data)
 
 
@@ -146,6 +164,64 @@ def measured(recipe: Recipe, root: str | Path) -> dict | None:
     return summarise_runs({d.name: read_metrics(d) for d in dirs}, recipe.steps)
 
 
+def contributions(recipe: Recipe) -> list[dict]:
+    """Each ``attributed`` change of ``recipe`` as its experiment answers it.
+
+    Per entry: ``change``, ``experiment``, ``budget`` (the ``with`` arm's), the spec's comparison rows for
+    ``with - without`` on the two endpoints (``sustained`` and ``mean``: difference, lo, hi, p_holm, verdict, n_a,
+    n_b; :func:`hrl_edu.experiments.load_experiment`) and ``min_seeds`` (the experiment's seeds for a verdict), or ``error`` when the experiment cannot be read (no
+    ``experiments/`` folder, as in an installed wheel) or does not declare the comparison."""
+    from hrl_edu import experiments
+
+    loaded, out = {}, []
+    for entry in recipe.attributed:
+        name = entry["experiment"]
+        row = {"change": entry["change"], "experiment": name, "with": entry["with"], "without": entry["without"]}
+        try:
+            if name not in loaded:
+                loaded[name] = experiments.load_experiment(name)
+            exp = loaded[name]
+            row["budget"], row["min_seeds"] = exp.budgets.get(entry["with"]), exp.protocol["seeds"]
+            for endpoint in experiments.ENDPOINTS:
+                row[endpoint] = _with_minus_without(exp, entry["with"], entry["without"], endpoint)
+        except (experiments.ExperimentError, KeyError, FileNotFoundError) as err:
+            row["error"] = str(err).strip("'\"")
+        out.append(row)
+    return out
+
+
+def _with_minus_without(exp, a: str, b: str, endpoint: str) -> dict:
+    """The spec's row for ``a - b``, or its row for ``b - a`` turned round (an ablation declares ``removed - full``):
+    the difference and interval negated, better and worse swapped, the p-values unchanged."""
+    try:
+        return dict(exp.comparison(a, b, endpoint))
+    except KeyError:
+        r = dict(exp.comparison(b, a, endpoint))   # KeyError again (naming the spec's pairs) when neither is declared
+    swap = {"better": "worse", "worse": "better"}
+    r.update(a=a, b=b, difference=-r["difference"], lo=-r["hi"], hi=-r["lo"], n_a=r["n_b"], n_b=r["n_a"],
+             verdict=swap.get(r["verdict"], r["verdict"]),
+             verdict_unadjusted=swap.get(r["verdict_unadjusted"], r["verdict_unadjusted"]))
+    return r
+
+
+def contribution_text(c: dict) -> str:
+    """One line of the listing for one :func:`contributions` entry."""
+    where = f"({c['experiment']}: {c['with']} - {c['without']})"
+    if "error" in c:
+        return f"{c['change']}: not available here {where}: {c['error']}"
+    s = c["sustained"]
+    budget = f" at {c['budget'] // 1000}k" if c.get("budget") else ""
+    seeds = f"{s['n_a']} v {s['n_b']} seeds{budget}"
+    if not (s["n_a"] and s["n_b"]):
+        return f"{c['change']}: not measured yet, {seeds} {where}"
+    if min(s["n_a"], s["n_b"]) < c["min_seeds"]:
+        verdict = f"no verdict before {c['min_seeds']} seeds an arm"
+    else:
+        verdict = s["verdict"] + ("" if s["p_holm"] != s["p_holm"] else f" (Holm p {s['p_holm']:.3f})")
+    return (f"{c['change']}: {s['difference']:+.2f} [{s['lo']:+.2f}, {s['hi']:+.2f}] sustained, {verdict}, "
+            f"{seeds} {where}")
+
+
 def default_root() -> Path:
     """Where ``data/`` is looked for: the working directory if it has one, else the checkout this package is in."""
     here = Path.cwd()
@@ -170,4 +246,7 @@ def table(root: str | Path | None = None) -> str:
                 result += f"; {len(m['cut_short'])} cut short before the budget (at {reached}), left out"
         lines.append(f"{name:<18} {r.algo:<6} {r.env:<22} {r.steps:>9,}  {result}")
         lines.append(f"{'':<18} {r.what}  [{r.measured['data']}, {r.measured['config']}]")
+        if r.attributed:
+            lines.append(f"{'':<18} what each change measured (with - without it, Welch 95%, Holm within its experiment):")
+            lines += [f"{'':<20} {contribution_text(c)}" for c in contributions(r)]
     return "\n".join(lines)

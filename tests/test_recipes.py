@@ -99,3 +99,105 @@ def test_each_recipe_trains_by_name(name, tmp_path, monkeypatch):
     assert saved["train"]["algo"] == r.algo and saved["train"]["seed"] == 3
     assert saved["env_kwargs"] == r.env_kwargs and saved["preset"] == r.preset
     assert (out / "metrics.csv").read_text().count("\n") == 2  # the header and one evaluation
+
+
+# -------------------------------------------------------------------------------------------------
+# attributed: each change's contribution, as its experiment answers it
+# -------------------------------------------------------------------------------------------------
+
+TINY_SPEC = """name: tiny
+question: Does the new arm beat the old one?
+sweeps:
+  main: {runs: data/tiny, made_by: "hrl-edu sweep tiny.yaml --out data/tiny"}
+arms:
+  new: main/new
+  old: main/old
+protocol:
+  metric: eval_success_rate
+  budget: 4000
+  seeds: 5
+  last: 3
+  comparisons:
+    - [new, old]
+"""
+
+
+def _tiny_experiment(tmp_path, monkeypatch, seeds=5):
+    """experiments/tiny: arm 'new' ends at 0.9 (+- 0.01 over seeds), 'old' at 0.1, 4 evaluations to 4000 steps."""
+    import csv
+
+    from hrl_edu import experiments
+
+    monkeypatch.setattr(experiments, "ROOT", tmp_path)
+    monkeypatch.setattr(experiments, "EXPERIMENTS", tmp_path / "experiments")
+    (tmp_path / "experiments" / "tiny").mkdir(parents=True)
+    (tmp_path / "experiments" / "tiny" / "spec.yaml").write_text(TINY_SPEC)
+    for arm, level in (("new", 0.9), ("old", 0.1)):
+        for s in range(seeds if arm == "new" else 5):
+            run = tmp_path / "data" / "tiny" / f"{arm}_s{s}"
+            run.mkdir(parents=True)
+            with (run / "metrics.csv").open("w", newline="") as fh:
+                w = csv.writer(fh)
+                w.writerow(["env_steps", "eval_success_rate", "eval_return", "wall_s"])
+                for i, v in enumerate([0.0, level, level + 0.01 * s, level]):
+                    w.writerow([(i + 1) * 1000, v, -1.0, 1.0])
+
+
+def _recipe(*entries):
+    return recipes.Recipe(name="r", what="w", algo="hac", env="PointReach-v0", steps=4000,
+                          measured={"data": "d", "config": "c"},
+                          attributed=[dict(zip(recipes.ATTRIBUTED_KEYS, e, strict=True)) for e in entries])
+
+
+def test_a_change_is_credited_with_its_experiments_answer_either_way_round(tmp_path, monkeypatch):
+    _tiny_experiment(tmp_path, monkeypatch)
+    forward, backward = recipes.contributions(_recipe(("the new thing", "tiny", "new", "old"),
+                                                      ("the old thing", "tiny", "old", "new")))
+    s = forward["sustained"]
+    # sustained: new = 0.9 + 0.01 s / 3, old = 0.1 + 0.01 s / 3 -> a difference of exactly 0.8 in every seed
+    assert s["difference"] == pytest.approx(0.8) and s["verdict"] == "better" and (s["n_a"], s["n_b"]) == (5, 5)
+    assert forward["budget"] == 4000 and forward["min_seeds"] == 5
+    b = backward["sustained"]   # declared as new - old: turned round, not a new test
+    assert b["difference"] == pytest.approx(-0.8) and b["verdict"] == "worse"
+    assert (b["lo"], b["hi"]) == pytest.approx((-s["hi"], -s["lo"])) and b["p_holm"] == s["p_holm"]
+    assert backward["mean"]["difference"] == pytest.approx(-forward["mean"]["difference"])
+    text = recipes.contribution_text(forward)
+    assert text.startswith("the new thing: +0.80 [") and "sustained, better (Holm p" in text
+    assert "5 v 5 seeds at 4k (tiny: new - old)" in text
+
+
+def test_a_change_with_too_few_seeds_gets_no_verdict_and_an_undeclared_one_says_so(tmp_path, monkeypatch):
+    _tiny_experiment(tmp_path, monkeypatch, seeds=3)
+    few, undeclared, missing = recipes.contributions(_recipe(("a", "tiny", "new", "old"), ("b", "tiny", "new", "new"),
+                                                             ("c", "nosuch", "x", "y")))
+    assert "no verdict before 5 seeds an arm, 3 v 5 seeds" in recipes.contribution_text(few)
+    assert "error" in undeclared and "no comparison new - new" in undeclared["error"]
+    assert recipes.contribution_text(undeclared).startswith("b: not available here (tiny: new - new)")
+    assert "error" in missing and "nosuch" in missing["error"]
+
+
+def test_a_bad_attributed_entry_is_refused_naming_its_keys(tmp_path, monkeypatch):
+    monkeypatch.setattr(recipes, "RECIPE_DIR", tmp_path)
+    head = "what: x\nalgo: hac\nenv: PointReach-v0\nsteps: 10\nmeasured: {data: d, config: c}\n"
+    (tmp_path / "bad.yaml").write_text(head + "attributed:\n  - {change: a, experiment: e, with: w}\n")
+    with pytest.raises(ValueError, match=r"attributed\[0\] needs exactly the keys change, experiment, with, without; "
+                                         r"got \['change', 'experiment', 'with'\]"):
+        recipes.load("bad")
+    (tmp_path / "bad.yaml").write_text(head + "attributed: {change: a}\n")
+    with pytest.raises(ValueError, match="attributed is a list"):
+        recipes.load("bad")
+
+
+def test_the_ant_recipe_lists_each_change_with_the_ant_experiments_numbers(capsys):
+    from hrl_edu import experiments
+
+    r = recipes.load("ant_reacher")
+    assert r.what.startswith("2-level HAC walks the ant to a goal >= 8 m away: HAC plus ")
+    exp = experiments.load_experiment("ant_reacher")
+    row = exp.comparison("h_fast_physics_batch256", "h_f_40_updates", "sustained")
+    assert cli.main(["recipes"]) == 0
+    out = capsys.readouterr().out
+    line = next(ln.strip() for ln in out.splitlines() if "200 level-0 updates per episode (HAC 40):" in ln)
+    assert line.startswith(f"200 level-0 updates per episode (HAC 40): {row['difference']:+.2f} "
+                           f"[{row['lo']:+.2f}, {row['hi']:+.2f}] sustained, {row['verdict']}")
+    assert all(c["change"] in out for c in r.attributed)

@@ -240,7 +240,7 @@ def table(root: str | Path | None = None) -> str:
             result = f"no runs under {root / r.measured['data']} (the runs are in the repository's data/)"
         else:
             per_seed = " ".join(f"{s:.2f}" for s in m["scores"].values())
-            result = (f"{m['mean']:.2f} over {m['seeds']} seeds ({per_seed})" if m["seeds"] else "no finished run")
+            result = (f"{m['mean']:.2f} over {m['seeds']} seed{'s' * (m['seeds'] != 1)} ({per_seed})" if m["seeds"] else "no finished run")
             if m["cut_short"]:
                 reached = ", ".join(f"{v // 1000}k" for v in m["cut_short"].values())
                 result += f"; {len(m['cut_short'])} cut short before the budget (at {reached}), left out"

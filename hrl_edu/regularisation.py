@@ -30,6 +30,9 @@ flags this discrepancy; both are here and a tutorial can compare them.
 
 **3. Prioritised sampling.** Each stored state keeps its last triplet loss :math:`p` (initially 1); triplets are
 drawn from the highest-:math:`p` half (``hi_ratio``), so training focuses where :math:`\phi` fits worst.
+:func:`prioritised_indices` says it in one line (a stable sort of every priority at every draw); the update draws
+from :class:`TopShare` instead, which keeps the same order under the 100 changes a step makes, so it draws exactly
+the same indices (tested) without sorting up to 200,000 priorities 50,000 times a round.
 
 **Active subgoal choice.** Count-based *novelty* of latent cells (a grid of cell size 3 over z) and a *potential*
 per cell (how close past subgoals from there got, accumulated): among candidate states within ``radius`` of the
@@ -59,6 +62,8 @@ from torch import nn
 from hrl_edu.nets import mlp
 
 SELECTIONS = ("paper", "code")
+#: fewer triplet anchors than this: re-sorting is as cheap as the sorted pool (benchmarks/bench_phi_pool.py)
+SORTED_POOL_MIN = 10_000
 
 
 # ------------------------------------------------------------------------------------- the losses
@@ -113,6 +118,54 @@ def prioritised_indices(priorities, n: int, rng: np.random.Generator, hi_ratio: 
     top = max(1, int(np.ceil(hi_ratio * p.size)))
     pool = np.argsort(-p, kind="stable")[:top]
     return pool[rng.integers(0, pool.size, n)]
+
+
+class TopShare:
+    """The pool :func:`prioritised_indices` draws from, kept sorted as priorities change.
+
+    ``members`` (increasing indices into ``priorities``) are the candidates. The pool is the ``hi_ratio`` share of
+    them with the highest priority, in the order of a stable sort of the negated priorities (ties by index), so
+    ``draw`` returns exactly ``members[prioritised_indices(priorities[members], n, rng, hi_ratio)]`` for the same
+    ``rng``. ``update`` re-files changed entries: O(log N) each, where a fresh sort is O(N log N) per draw.
+
+    Priorities must be finite and >= 0 (triplet losses are): each entry is filed under one integer,
+    ``-bits(p) * 2**shift + index``, since for non-negative floats the IEEE-754 bit pattern orders as the value does.
+    """
+
+    def __init__(self, priorities, members, hi_ratio: float = 0.5):
+        from sortedcontainers import SortedList
+
+        self.members = np.asarray(members)
+        if self.members.size == 0:
+            raise ValueError("no states to sample from")
+        values = np.asarray(priorities, dtype=np.float64)[self.members]
+        if not (np.isfinite(values).all() and (values >= 0).all()):
+            raise ValueError("TopShare needs finite priorities >= 0 (triplet losses); use prioritised_indices")
+        self.shift = max(1, int(self.members.max()).bit_length())
+        self.mask = (1 << self.shift) - 1
+        self.key = dict(zip(self.members.tolist(), self._keys(self.members, values), strict=True))
+        self.order = SortedList(self.key.values())
+        self.top = max(1, int(np.ceil(hi_ratio * self.members.size)))
+
+    def _keys(self, indices, values) -> list[int]:
+        bits = (np.asarray(values, dtype=np.float64) + 0.0).view(np.int64)   # + 0.0 turns -0.0 into 0.0
+        return [(-b << self.shift) + i for b, i in zip(bits.tolist(), np.asarray(indices).tolist(), strict=True)]
+
+    def draw(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        order, mask = self.order, self.mask
+        return np.array([order[j] & mask for j in rng.integers(0, self.top, n)], dtype=np.int64)
+
+    def update(self, indices, values) -> None:
+        """Set ``priorities[indices] = values`` (NumPy's rule for repeated indices: the last one wins)."""
+        values = np.asarray(values, dtype=np.float64)
+        if not (np.isfinite(values).all() and (values >= 0).all()):
+            raise ValueError(f"TopShare needs finite priorities >= 0; got {values[~(np.isfinite(values) & (values >= 0))][:3]}")
+        for i, k in zip(np.asarray(indices).tolist(), self._keys(indices, values), strict=True):
+            old = self.key.get(i)
+            if old is not None and old != k:   # None: not a candidate (no triplet starts there)
+                self.order.remove(old)
+                self.order.add(k)
+                self.key[i] = k
 
 
 def active_probability(success_rate: float) -> float:
@@ -270,6 +323,9 @@ class RegularisationConfig:
     """Triplets are drawn from this share of highest-loss states (prioritised sampling)."""
     cell: float = 3.0
     """Latent grid cell size for novelty counts and potentials."""
+    sorted_pool: bool = True
+    """Draw the prioritised triplets from :class:`TopShare` (the same indices as re-sorting every priority at every
+    step, which ``False`` does, at a small part of the cost once the store holds many states)."""
 
     def __post_init__(self):
         self.hidden = tuple(self.hidden)
@@ -307,14 +363,19 @@ class Representation:
         first, every = self.config.first_update, self.config.interval
         return episode >= first and (episode - first) % every == 0
 
-    def triplet_indices(self, ep_ids: np.ndarray, n: int, priorities: np.ndarray):
-        """Anchors with a successor and a state c steps later in the same trajectory, chosen by priority."""
+    def anchors(self, ep_ids: np.ndarray) -> np.ndarray:
+        """The states a triplet can start from: those with a state c steps later in the same trajectory."""
         c = self.config.c
         ok = np.flatnonzero(np.r_[ep_ids[c:] == ep_ids[:-c], np.zeros(c, bool)])
         if ok.size == 0:
             raise ValueError(f"no trajectory is longer than c={c} steps: cannot form triplets")
+        return ok
+
+    def triplet_indices(self, ep_ids: np.ndarray, n: int, priorities: np.ndarray):
+        """Anchors with a successor and a state c steps later in the same trajectory, chosen by priority."""
+        ok = self.anchors(ep_ids)
         pick = ok[prioritised_indices(priorities[ok], n, self.rng, self.config.hi_ratio)]
-        return pick, pick + 1, pick + c
+        return pick, pick + 1, pick + self.config.c
 
     def update(self, states: np.ndarray, ep_ids: np.ndarray, priorities: np.ndarray | None = None,
                rank: np.ndarray | None = None, episode: int | None = None) -> dict:
@@ -340,8 +401,16 @@ class Representation:
         stable = select_stable(ranking, cfg.stable_k, cfg.stable_selection) if regularise else np.array([], int)
         S = torch.as_tensor(states)
         slow_hist, stab_hist = [], []
+        # the same draws as triplet_indices(ep_ids, batch_size, p), from a pool kept sorted instead of re-sorted
+        ok = self.anchors(ep_ids)
+        use_pool = cfg.sorted_pool and ok.size >= SORTED_POOL_MIN and np.isfinite(p[ok]).all() and (p[ok] >= 0).all()
+        pool = TopShare(p, ok, cfg.hi_ratio) if use_pool else None
         for _ in range(cfg.steps_per_update):
-            a, b, f = self.triplet_indices(ep_ids, cfg.batch_size, p)
+            if pool is None:
+                a, b, f = self.triplet_indices(ep_ids, cfg.batch_size, p)
+            else:
+                a = pool.draw(cfg.batch_size, self.rng)
+                b, f = a + 1, a + cfg.c
             per = slowness_loss(self.phi(S[a]), self.phi(S[b]), self.phi(S[f]), cfg.margin)
             loss = per.mean()
             if regularise and stable.size:
@@ -353,6 +422,8 @@ class Representation:
             loss.backward()
             self.opt.step()
             p[a] = per.detach().numpy()  # prioritisation: remember how badly each anchor fits
+            if pool is not None:
+                pool.update(a, p[a])
             slow_hist.append(float(per.detach().mean()))
         self.updates += 1
         with torch.no_grad():  # how far phi moved this round (raw latent units), an instrument of its stability

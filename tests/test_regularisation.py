@@ -11,6 +11,7 @@ from hrl_edu.regularisation import (
     LatentPotential,
     RegularisationConfig,
     Representation,
+    TopShare,
     active_probability,
     choose_subgoal,
     future_counts,
@@ -47,6 +48,53 @@ def test_prioritised_sampling_draws_from_the_high_loss_half():
     p = np.arange(100.0)
     idx = prioritised_indices(p, 2000, np.random.default_rng(0), hi_ratio=0.5)
     assert idx.min() >= 50 and len(np.unique(idx)) == 50
+
+
+def test_the_sorted_pool_draws_what_a_fresh_stable_sort_would_through_ties_and_repeated_updates():
+    rng = np.random.default_rng(3)
+    p = np.ones(40)                       # all tied at the start, as a round begins: ties go by index
+    members = np.flatnonzero(rng.random(40) < 0.7)
+    pool = TopShare(p, members, hi_ratio=0.5)
+    draws_a, draws_b = np.random.default_rng(9), np.random.default_rng(9)
+    for step in range(60):
+        want = members[prioritised_indices(p[members], 7, draws_a, 0.5)]
+        np.testing.assert_array_equal(pool.draw(7, draws_b), want, err_msg=f"step {step}")
+        idx = rng.integers(0, 40, 6)
+        idx[1] = idx[0]                   # a repeated index: NumPy keeps the last value, and so must the pool
+        p[idx] = np.round(rng.random(6), 1)   # coarse values: new ties
+        pool.update(idx, p[idx])
+    with pytest.raises(ValueError, match="no states"):
+        TopShare(p, np.array([], int))
+    with pytest.raises(ValueError, match="finite priorities >= 0"):
+        TopShare(-p, members)
+    with pytest.raises(ValueError, match="finite priorities >= 0"):
+        pool.update([members[0]], [np.nan])
+    zero = TopShare(np.array([0.0, -0.0, 0.0, 1.0]), np.arange(4))   # -0.0 files as 0.0: ties by index
+    np.testing.assert_array_equal(zero.draw(6, np.random.default_rng(0)),
+                                  prioritised_indices(np.array([0.0, -0.0, 0.0, 1.0]), 6, np.random.default_rng(0)))
+
+
+@pytest.mark.parametrize("stable_coeff", [0.0, 0.1])
+def test_a_round_with_the_sorted_pool_is_bit_identical_to_re_sorting_every_step(stable_coeff, monkeypatch):
+    from hrl_edu import regularisation
+
+    monkeypatch.setattr(regularisation, "SORTED_POOL_MIN", 0)   # the pool even for a tiny store
+    rng = np.random.default_rng(0)
+    states = np.concatenate([np.cumsum(rng.normal(0, 0.3, (40, 3)), 0) for _ in range(6)])
+    ep_ids = np.repeat(np.arange(6), 40)
+    out = {}
+    for sorted_pool in (True, False):
+        cfg = RegularisationConfig(c=5, steps_per_update=30, batch_size=16, hidden=(8,), stable_coeff=stable_coeff,
+                                   stable_switch=0, sorted_pool=sorted_pool)
+        rep = Representation(obs_dim=3, config=cfg, seed=1)
+        first = rep.update(states, ep_ids)
+        second = rep.update(states, ep_ids, first["priorities"])   # a second round: phi_old and the anchors
+        out[sorted_pool] = (first, second, rep(states))
+    for k in ("slowness_loss", "stability_loss", "priorities"):
+        for r in (0, 1):
+            np.testing.assert_array_equal(out[True][r][k], out[False][r][k], err_msg=k)
+    np.testing.assert_array_equal(out[True][2], out[False][2])
+    assert len(set(np.round(out[True][1]["priorities"], 6))) > 10   # the priorities did change, so the pool moved
 
 
 def test_novelty_counts_grow_with_visits_and_future_counts():

@@ -190,11 +190,41 @@ def _verify_worker(work: Path, names: list[str], tests: list[str], timeout: int 
     return 0
 
 
+def generate(work: Path) -> None:
+    """Write the mutants of the run's modules into ``work/mutants`` without running them (mutmut's first step)."""
+    from mutmut import __main__ as mm
+
+    here = os.getcwd()
+    os.chdir(work)
+    try:
+        mm.set_mutant_under_test("mutant_generation")
+        mm.config()
+        os.makedirs(mm.get_mutants_dir(), exist_ok=True)
+        mm.copy_src_dir()
+        mm.copy_also_copy_files()
+        mm.setup_source_paths()
+        mm.create_mutants(1)
+    finally:
+        os.chdir(here)
+
+
 def verify(work: Path, modules: list[str], tests: list[str], only: tuple[str, ...] = ("*",), timeout: int = 120) -> None:
-    """Run ``tests`` against every survivor of ``modules`` whose name matches a glob of ``only``; record the kills."""
+    """Run ``tests`` against every survivor of ``modules`` whose name matches a glob of ``only``; record the kills.
+
+    The survivors are the run's; where this copy of the run has no result for a mutant (its mutants were
+    generated here after the run, on another checkout), the record's survivors of that module are taken."""
+    if not (work / "mutants" / "hrl_edu").is_dir():
+        _stage(work, modules, [])
+        generate(work)
     res = results(work)
-    names = [k for m in modules for k, s in res.get(m, {}).items()
-             if s in SURVIVED and any(fnmatch.fnmatchcase(k.rsplit(".", 1)[-1], g) for g in only)]
+    record = load_record()
+    names = []
+    for m in modules:
+        prefix = f"hrl_edu.{m.replace('/', '.')}."
+        recorded = record["modules"].get(m, {}).get("survivors", {})
+        names += [k for k, s in res.get(m, {}).items()
+                  if (s in SURVIVED or (s == "not checked" and k[len(prefix):] in recorded))
+                  and any(fnmatch.fnmatchcase(k.rsplit(".", 1)[-1], g) for g in only)]
     # the tests as they are now, where the mutants import from, with the helper modules they import (conftest,
     # messages, ...), which may be newer than the run's copy of tests/
     helpers = [p.relative_to(ROOT).as_posix() for p in (ROOT / "tests").glob("*.py") if not p.name.startswith("test_")]

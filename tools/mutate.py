@@ -68,7 +68,15 @@ FUNCTIONS = {"hac": ([f"x_{f}__mutmut_*" for f in ("default_time_scales", "goal_
                      "checks and the registration need an agent built or trained"),
              "rchac": (["xǁHACRegConfigǁ*", "xǁHACRegǁ*", "xǁRCHACǁ*"],
                        "`HACRegConfig`'s checks and every method of `HACReg` and `RCHAC`; not `_specs`, the "
-                       "registration: it runs once at import, before any test, so no test reaches its mutants")}
+                       "registration: it runs once at import, before any test, so no test reaches its mutants"),
+             "diagnostics": ([f"x_{f}__mutmut_*" for f in ("saturation", "logit_summary", "reward_zero_share",
+                                                             "position_zero_share", "input_scale", "_network_inputs",
+                                                             "_actor_parts", "level_instruments", "_levels",
+                                                             "readings")],
+                             "the instruments (`saturation`, `logit_summary`, `reward_zero_share`, "
+                             "`position_zero_share`, `input_scale`, `level_instruments` and its two helpers) and "
+                             "their reading (`readings`, `_levels`); not `subgoal_alignment`, `probe_inputs`, "
+                             "`diagnose` and `plot_instruments`, which need a trained run or an env's episodes")}
 #: what mutmut's statuses mean here
 KILLED = {"killed", "caught by type check", "timeout", "segfault"}
 SURVIVED = {"survived", "no tests"}

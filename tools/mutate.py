@@ -30,7 +30,8 @@ selection would make mutmut start the module over): in one process inside the ru
 tests once with no mutant (they must pass), then once with each surviving mutant active (mutmut's trampoline
 switch), and records ``killed by <first failing test>`` for every survivor a test fails with. The clean run has no
 time limit; a mutant's run stops after ``--timeout`` s of wall time (120 by default) and then counts as failed, so on
-a loaded machine raise it.
+a loaded machine raise it. Where the run's directory is gone (``build/`` is not committed), ``--verify`` first
+generates the mutants (mutmut's first step, no run) and takes the survivors to check from the record.
 """
 
 from __future__ import annotations

@@ -30,7 +30,8 @@ selection would make mutmut start the module over): in one process inside the ru
 tests once with no mutant (they must pass), then once with each surviving mutant active (mutmut's trampoline
 switch), and records ``killed by <first failing test>`` for every survivor a test fails with. The clean run has no
 time limit; a mutant's run stops after ``--timeout`` s of wall time (120 by default) and then counts as failed, so on
-a loaded machine raise it.
+a loaded machine raise it. Where the run's directory is gone (``build/`` is not committed), ``--verify`` first
+generates the mutants (mutmut's first step, no run) and takes the survivors to check from the record.
 """
 
 from __future__ import annotations
@@ -68,7 +69,15 @@ FUNCTIONS = {"hac": ([f"x_{f}__mutmut_*" for f in ("default_time_scales", "goal_
                      "checks and the registration need an agent built or trained"),
              "rchac": (["xǁHACRegConfigǁ*", "xǁHACRegǁ*", "xǁRCHACǁ*"],
                        "`HACRegConfig`'s checks and every method of `HACReg` and `RCHAC`; not `_specs`, the "
-                       "registration: it runs once at import, before any test, so no test reaches its mutants")}
+                       "registration: it runs once at import, before any test, so no test reaches its mutants"),
+             "diagnostics": ([f"x_{f}__mutmut_*" for f in ("saturation", "logit_summary", "reward_zero_share",
+                                                             "position_zero_share", "input_scale", "_network_inputs",
+                                                             "_actor_parts", "level_instruments", "_levels",
+                                                             "readings")],
+                             "the instruments (`saturation`, `logit_summary`, `reward_zero_share`, "
+                             "`position_zero_share`, `input_scale`, `level_instruments` and its two helpers) and "
+                             "their reading (`readings`, `_levels`); not `subgoal_alignment`, `probe_inputs`, "
+                             "`diagnose` and `plot_instruments`, which need a trained run or an env's episodes")}
 #: what mutmut's statuses mean here
 KILLED = {"killed", "caught by type check", "timeout", "segfault"}
 SURVIVED = {"survived", "no tests"}
@@ -190,11 +199,41 @@ def _verify_worker(work: Path, names: list[str], tests: list[str], timeout: int 
     return 0
 
 
+def generate(work: Path) -> None:
+    """Write the mutants of the run's modules into ``work/mutants`` without running them (mutmut's first step)."""
+    from mutmut import __main__ as mm
+
+    here = os.getcwd()
+    os.chdir(work)
+    try:
+        mm.set_mutant_under_test("mutant_generation")
+        mm.config()
+        os.makedirs(mm.get_mutants_dir(), exist_ok=True)
+        mm.copy_src_dir()
+        mm.copy_also_copy_files()
+        mm.setup_source_paths()
+        mm.create_mutants(1)
+    finally:
+        os.chdir(here)
+
+
 def verify(work: Path, modules: list[str], tests: list[str], only: tuple[str, ...] = ("*",), timeout: int = 120) -> None:
-    """Run ``tests`` against every survivor of ``modules`` whose name matches a glob of ``only``; record the kills."""
+    """Run ``tests`` against every survivor of ``modules`` whose name matches a glob of ``only``; record the kills.
+
+    The survivors are the run's; where this copy of the run has no result for a mutant (its mutants were
+    generated here after the run, on another checkout), the record's survivors of that module are taken."""
+    if not (work / "mutants" / "hrl_edu").is_dir():
+        _stage(work, modules, [])
+        generate(work)
     res = results(work)
-    names = [k for m in modules for k, s in res.get(m, {}).items()
-             if s in SURVIVED and any(fnmatch.fnmatchcase(k.rsplit(".", 1)[-1], g) for g in only)]
+    record = load_record()
+    names = []
+    for m in modules:
+        prefix = f"hrl_edu.{m.replace('/', '.')}."
+        recorded = record["modules"].get(m, {}).get("survivors", {})
+        names += [k for k, s in res.get(m, {}).items()
+                  if (s in SURVIVED or (s == "not checked" and k[len(prefix):] in recorded))
+                  and any(fnmatch.fnmatchcase(k.rsplit(".", 1)[-1], g) for g in only)]
     # the tests as they are now, where the mutants import from, with the helper modules they import (conftest,
     # messages, ...), which may be newer than the run's copy of tests/
     helpers = [p.relative_to(ROOT).as_posix() for p in (ROOT / "tests").glob("*.py") if not p.name.startswith("test_")]

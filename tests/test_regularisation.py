@@ -177,3 +177,16 @@ def test_state_dict_round_trip_copies_and_does_not_share_optimiser_buffers():
     before = moments(a)
     b.update(states, ids)  # training the copy must leave the original's Adam moments alone
     assert all(torch.equal(x, y) for x, y in zip(before, moments(a), strict=True))
+
+
+def test_the_pool_benchmark_runs_and_finds_the_same_priorities(capsys):
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "benchmarks" / "bench_phi_pool.py"
+    spec = importlib.util.spec_from_file_location("bench_phi_pool", path)
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    bench.main(["--quick"])
+    rows = [ln.split() for ln in capsys.readouterr().out.splitlines() if ln.strip()[:1].isdigit()]
+    assert [r[0] for r in rows] == ["2,000", "20,000"] and all(r[-1] == "True" for r in rows)

@@ -30,6 +30,7 @@ is a noisy estimate, and a run that touched the target once and fell back should
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -217,7 +218,7 @@ def contribution_text(c: dict) -> str:
     if min(s["n_a"], s["n_b"]) < c["min_seeds"]:
         verdict = f"no verdict before {c['min_seeds']} seeds an arm"
     else:
-        verdict = s["verdict"] + ("" if s["p_holm"] != s["p_holm"] else f" (Holm p {s['p_holm']:.3f})")
+        verdict = s["verdict"] + ("" if math.isnan(s["p_holm"]) else f" (Holm p {s['p_holm']:.3f})")
     return (f"{c['change']}: {s['difference']:+.2f} [{s['lo']:+.2f}, {s['hi']:+.2f}] sustained, {verdict}, "
             f"{seeds} {where}")
 

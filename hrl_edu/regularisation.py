@@ -138,14 +138,26 @@ class TopShare:
         self.members = np.asarray(members)
         if self.members.size == 0:
             raise ValueError("no states to sample from")
-        values = np.asarray(priorities, dtype=np.float64)[self.members]
-        if not (np.isfinite(values).all() and (values >= 0).all()):
-            raise ValueError("TopShare needs finite priorities >= 0 (triplet losses); use prioritised_indices")
+        values = self._checked(np.asarray(priorities, dtype=np.float64)[self.members])
         self.shift = max(1, int(self.members.max()).bit_length())
         self.mask = (1 << self.shift) - 1
         self.key = dict(zip(self.members.tolist(), self._keys(self.members, values), strict=True))
         self.order = SortedList(self.key.values())
         self.top = max(1, int(np.ceil(hi_ratio * self.members.size)))
+
+    @staticmethod
+    def accepts(values) -> bool:
+        """Whether priorities can be filed here: all finite and >= 0."""
+        values = np.asarray(values, dtype=np.float64)
+        return bool(np.isfinite(values).all() and (values >= 0).all())
+
+    @classmethod
+    def _checked(cls, values: np.ndarray) -> np.ndarray:
+        if not cls.accepts(values):
+            bad = values[~(np.isfinite(values) & (values >= 0))][:3]
+            raise ValueError(f"TopShare needs finite priorities >= 0 (triplet losses); got {bad}; "
+                             "use prioritised_indices")
+        return values
 
     def _keys(self, indices, values) -> list[int]:
         bits = (np.asarray(values, dtype=np.float64) + 0.0).view(np.int64)   # + 0.0 turns -0.0 into 0.0
@@ -157,9 +169,7 @@ class TopShare:
 
     def update(self, indices, values) -> None:
         """Set ``priorities[indices] = values`` (NumPy's rule for repeated indices: the last one wins)."""
-        values = np.asarray(values, dtype=np.float64)
-        if not (np.isfinite(values).all() and (values >= 0).all()):
-            raise ValueError(f"TopShare needs finite priorities >= 0; got {values[~(np.isfinite(values) & (values >= 0))][:3]}")
+        values = self._checked(np.asarray(values, dtype=np.float64))
         for i, k in zip(np.asarray(indices).tolist(), self._keys(indices, values), strict=True):
             old = self.key.get(i)
             if old is not None and old != k:   # None: not a candidate (no triplet starts there)
@@ -403,7 +413,7 @@ class Representation:
         slow_hist, stab_hist = [], []
         # the same draws as triplet_indices(ep_ids, batch_size, p), from a pool kept sorted instead of re-sorted
         ok = self.anchors(ep_ids)
-        use_pool = cfg.sorted_pool and ok.size >= SORTED_POOL_MIN and np.isfinite(p[ok]).all() and (p[ok] >= 0).all()
+        use_pool = cfg.sorted_pool and ok.size >= SORTED_POOL_MIN and TopShare.accepts(p[ok])
         pool = TopShare(p, ok, cfg.hi_ratio) if use_pool else None
         for _ in range(cfg.steps_per_update):
             if pool is None:

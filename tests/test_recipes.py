@@ -124,7 +124,7 @@ protocol:
 
 def _tiny_experiment(tmp_path, monkeypatch, seeds=5):
     """experiments/tiny: arm 'new' ends at 0.9 (+- 0.01 over seeds), 'old' at 0.1, 4 evaluations to 4000 steps."""
-    import csv
+    from test_experiments import _run
 
     from hrl_edu import experiments
 
@@ -134,13 +134,7 @@ def _tiny_experiment(tmp_path, monkeypatch, seeds=5):
     (tmp_path / "experiments" / "tiny" / "spec.yaml").write_text(TINY_SPEC)
     for arm, level in (("new", 0.9), ("old", 0.1)):
         for s in range(seeds if arm == "new" else 5):
-            run = tmp_path / "data" / "tiny" / f"{arm}_s{s}"
-            run.mkdir(parents=True)
-            with (run / "metrics.csv").open("w", newline="") as fh:
-                w = csv.writer(fh)
-                w.writerow(["env_steps", "eval_success_rate", "eval_return", "wall_s"])
-                for i, v in enumerate([0.0, level, level + 0.01 * s, level]):
-                    w.writerow([(i + 1) * 1000, v, -1.0, 1.0])
+            _run(tmp_path / "data" / "tiny" / f"{arm}_s{s}", [0.0, level, level + 0.01 * s, level])
 
 
 def _recipe(*entries):

@@ -218,7 +218,8 @@ def contribution_text(c: dict) -> str:
     if min(s["n_a"], s["n_b"]) < c["min_seeds"]:
         verdict = f"no verdict before {c['min_seeds']} seeds an arm"
     else:
-        verdict = s["verdict"] + ("" if math.isnan(s["p_holm"]) else f" (Holm p {s['p_holm']:.3f})")
+        p = s["p_holm"]
+        verdict = s["verdict"] + ("" if math.isnan(p) else f" (Holm p {'< 0.001' if p < 0.001 else f'{p:.3f}'})")
     return (f"{c['change']}: {s['difference']:+.2f} [{s['lo']:+.2f}, {s['hi']:+.2f}] sustained, {verdict}, "
             f"{seeds} {where}")
 

@@ -156,7 +156,8 @@ def test_a_change_is_credited_with_its_experiments_answer_either_way_round(tmp_p
     assert (b["lo"], b["hi"]) == pytest.approx((-s["hi"], -s["lo"])) and b["p_holm"] == s["p_holm"]
     assert backward["mean"]["difference"] == pytest.approx(-forward["mean"]["difference"])
     text = recipes.contribution_text(forward)
-    assert text.startswith("the new thing: +0.80 [") and "sustained, better (Holm p" in text
+    assert text.startswith("the new thing: +0.80 [") and "sustained, better (Holm p < 0.001)" in text
+    assert s["p_holm"] < 0.001   # shown as "< 0.001", never as a p of 0.000
     assert "5 v 5 seeds at 4k (tiny: new - old)" in text
 
 

@@ -29,9 +29,9 @@ class Goal(gym.Env):
     metadata = {"render_modes": ["rgb_array"]}
 
     def __init__(self, layout="vp", kind="01", radius=RADIUS, bounded=True, discrete=False, end_after=None,
-                 reset_info=None, obs_dtype=np.float64, render_mode=None):
+                 reset_info=None, obs_dtype=np.float64, render_mode=None, goal_dtype=np.float64):
         self.layout, self.kind, self.radius = layout, kind, np.asarray(radius, np.float64)
-        self.end_after, self.reset_info, self.render_mode = end_after, reset_info, render_mode
+        self.end_after, self.reset_info, self.render_mode, self.goal_dtype = end_after, reset_info, render_mode, goal_dtype
         n = 2 * len(layout)
         self.observation_space = spaces.Dict({
             "observation": spaces.Box(-np.arange(1, n + 1, dtype=obs_dtype), np.arange(1, n + 1, dtype=obs_dtype),
@@ -60,7 +60,7 @@ class Goal(gym.Env):
     def _obs(self):
         parts = {"v": self.vel, "p": self.pos}
         obs = np.concatenate([parts[c] for c in self.layout]).astype(self.observation_space["observation"].dtype)
-        return {"observation": obs, "achieved_goal": self.pos.copy(), "desired_goal": GOAL.copy()}
+        return {"observation": obs, "achieved_goal": self.pos.astype(self.goal_dtype), "desired_goal": GOAL.copy()}
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
@@ -676,3 +676,32 @@ def test_markers_need_rgb_array_and_a_mujoco_renderer(monkeypatch):
 
 def test_the_module_lists_the_goal_keys():
     assert adapter_module.GOAL_KEYS == ("observation", "achieved_goal", "desired_goal")
+
+
+# ---------------------------------------------------------------------------- written for the mutation run's survivors
+def test_the_bisection_steps_the_goal_in_float64_for_a_float32_task():
+    env = Goal(goal_dtype=np.float32)
+    a = GoalEnvAdapter(env)
+    assert abs(a.goal_threshold[0] - 0.25) < 1e-12
+    probes = [c for c in env.calls if c[2] == {"answer": 42}][3:]
+    assert all(g.dtype == np.float64 for _, g, _ in probes)
+
+
+def test_thresholds_and_bounds_of_ints_or_nested_lists_become_flat_floats():
+    a = GoalEnvAdapter(Goal(), goal_threshold=[1, 2], subgoal_threshold=np.array([1, 3], np.float32),
+                       subgoal_low=[[-1, -2]], subgoal_high=[[1], [2]])
+    assert a.goal_threshold.dtype == np.float64 and a.goal_threshold.tolist() == [1.0, 2.0]
+    assert a.subgoal_threshold.dtype == np.float64 and a.subgoal_threshold.tolist() == [1.0, 3.0]
+    assert a.subgoal_low.tolist() == [-1.0, -2.0] and a.subgoal_high.tolist() == [1.0, 2.0]
+
+
+def test_the_info_given_reaches_the_tasks_reward():
+    env = Terminating()
+    a = GoalEnvAdapter(env, terminate_on_success=True)
+    info = {"k": 1}
+    assert a.compute_reward(START, START, info) == 0.0 and env.calls[-1][2] is info
+    assert a.compute_terminated(START, START, info) and env.calls[-1][2] is info
+    assert a.compute_terminated(START, START + 1) == np.False_ and env.calls[-1][2] is None
+    env.reset_info = {"reset": 2}
+    a.reset()
+    assert env.calls[-1][2] == {"reset": 2}

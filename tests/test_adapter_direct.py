@@ -36,8 +36,8 @@ class Goal(gym.Env):
         self.observation_space = spaces.Dict({
             "observation": spaces.Box(-np.arange(1, n + 1, dtype=obs_dtype), np.arange(1, n + 1, dtype=obs_dtype),
                                       dtype=obs_dtype),
-            "achieved_goal": spaces.Box(-3.0, 3.0, (2,), np.float64) if bounded else spaces.Box(-np.inf, np.inf, (2,)),
-            "desired_goal": spaces.Box(-3.0, 3.0, (2,), np.float64) if bounded else spaces.Box(-np.inf, np.inf, (2,)),
+            "achieved_goal": spaces.Box(-3.0, 3.0, (2,), goal_dtype) if bounded else spaces.Box(-np.inf, np.inf, (2,)),
+            "desired_goal": spaces.Box(-3.0, 3.0, (2,), goal_dtype) if bounded else spaces.Box(-np.inf, np.inf, (2,)),
         })
         self.action_space = spaces.Discrete(4) if discrete else spaces.Box(np.array([-1.0, -0.5]),
                                                                             np.array([1.0, 2.0]), dtype=np.float32)
@@ -705,3 +705,31 @@ def test_the_info_given_reaches_the_tasks_reward():
     env.reset_info = {"reset": 2}
     a.reset()
     assert env.calls[-1][2] == {"reset": 2}
+
+
+def test_subgoal_dims_of_another_int_type_become_int64():
+    a = GoalEnvAdapter(Goal(), subgoal_dims=np.array([3, 2], np.int32))
+    assert a.subgoal_dims.dtype == np.int64 and a.subgoal_dims.tolist() == [3, 2]
+
+
+@pytest.mark.parametrize("obs_dtype, goal_dtype", [(np.float32, np.float32), (np.float64, np.float32),
+                                                   (np.float32, np.float64)])
+def test_the_extended_observation_box_takes_the_wider_dtype(obs_dtype, goal_dtype):
+    a = GoalEnvAdapter(Goal(layout="v", obs_dtype=obs_dtype, goal_dtype=goal_dtype))
+    assert a.observation_space["observation"].dtype == np.result_type(obs_dtype, goal_dtype)
+    assert a.observation_space["observation"].dtype == (np.float32 if obs_dtype == goal_dtype else np.float64)
+
+
+@pytest.mark.parametrize("cap, shown", [(14, "[0.0, 0.01, 0.03, 0.06, 0.14, 1.0] (at"),
+                                        (30, "[0.0, 0.01, 0.03, 0.06, 0.14, 0.3] ... (at")])
+def test_the_refusal_lists_six_values_and_marks_more(cap, shown):
+    class Steps(Goal):
+        """1 in the box, 0 far away, floor(distance) / 100 (at most cap / 100) in between: 6 or 7 values."""
+
+        def compute_reward(self, achieved_goal, desired_goal, info):
+            hit = super().compute_reward(achieved_goal, desired_goal, info)
+            d = np.linalg.norm(np.asarray(achieved_goal) - desired_goal, axis=-1)
+            return np.where(hit == 1.0, 1.0, np.where(d > 50, 0.0, np.minimum(np.floor(d), cap) / 100))
+
+    with pytest.raises(ValueError, match="^" + re.escape(f"Steps: compute_reward takes the values {shown} the goal 1.0,")):
+        GoalEnvAdapter(Steps())

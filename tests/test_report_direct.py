@@ -228,10 +228,13 @@ def test_verdict_reads_the_side_of_zero_and_the_number_of_seeds():
 
 
 def test_compare_answers_with_welchs_interval_and_the_smaller_groups_seeds():
-    a, b = [0.9, 1.0, 1.1, 0.95, 1.05], [0.1, 0.0, -0.1, 0.05, -0.05]
+    a, b = [0.9, 1.0, 1.1, 0.95, 1.05], [0.6, 0.5, 0.4, 0.55, 0.45]
     out = R.compare(a, b)
     lo, hi = R.welch_diff_ci(a, b)
-    assert out == {"difference": pytest.approx(1.0), "lo": lo, "hi": hi, "n_a": 5, "n_b": 5, "verdict": "better"}
+    assert out == {"difference": pytest.approx(0.5), "lo": lo, "hi": hi, "n_a": 5, "n_b": 5, "verdict": "better"}
+    assert R.compare(b, a)["verdict"] == "worse"
+    # numbers as text (a CSV's cells) are read as numbers
+    assert R.compare([str(v) for v in a], [str(v) for v in b]) == out
     assert R.compare(b, a, "faster", "slower")["verdict"] == "slower"
     assert R.compare(a, b[:4])["verdict"] == "inconclusive" and R.compare(a, b[:4], min_seeds=4)["verdict"] == "better"
     assert R.compare(a[:4], b)["n_a"] == 4
@@ -511,3 +514,17 @@ def test_format_summary_is_an_aligned_table(tmp_path):
     assert R.format_summary({"summary": []}, 0.9) == ""
     assert R._missing(None) and R._missing(float("nan")) and not R._missing(0.0) and not R._missing(1)
     assert not R._missing("nan")
+
+
+def test_welch_with_se_one_and_one_constant_group():
+    # var([0, 2]) / 2 = 1 and b constant: se = 1, nu = 1
+    lo, hi = R.welch_diff_ci([0.0, 2.0], [5.0, 5.0])
+    assert lo == pytest.approx(-4 - T975_DF1, abs=1e-8) and hi == pytest.approx(-4 + T975_DF1, abs=1e-8)
+
+
+def test_format_summary_of_one_group():
+    one = [{"group": "g", "n": 2, "metric": "eval_return", "env_steps": 5, "mean": -1.0, "std": 0.5, "ci_low": -1.5,
+            "ci_high": -0.5, "reached": 1, "median_steps_to_threshold": 5.0}]
+    assert R.format_summary({"summary": one}, -2).splitlines() == [
+        "group  n  final eval_return mean +- std [95% CI]        steps to -2 (median, reached)",
+        "g  2  -1.000 +- 0.500 [-1.500, -0.500] at 5 steps    5 (1/2)"]  # padded to the widest group name, not the header

@@ -528,3 +528,56 @@ def test_format_summary_of_one_group():
     assert R.format_summary({"summary": one}, -2).splitlines() == [
         "group  n  final eval_return mean +- std [95% CI]        steps to -2 (median, reached)",
         "g  2  -1.000 +- 0.500 [-1.500, -0.500] at 5 steps    5 (1/2)"]  # padded to the widest group name, not the header
+
+
+def test_describe_and_the_bootstraps_default_to_ten_thousand_resamples_with_seed_zero():
+    x = [0.3, 1.9, -0.4, 2.5, 0.8]
+    expected = R.bootstrap_ci(x, 10_000, 0, 0.95)
+    assert R.bootstrap_ci(x) == expected and R.bootstrap_ci(x, 10_001) != expected
+    assert R.bootstrap_ci(x, seed=1) != expected
+    d = R.describe(x)
+    assert (d["ci_low"], d["ci_high"]) == expected
+
+
+def test_numbers_as_text_are_read_as_numbers():
+    assert R.bootstrap_ci(["0", "1"]) == (0.0, 1.0)
+    assert R.describe(["1", "2", "3"])["mean"] == 2.0
+    assert R.steps_to_threshold(["5", "10"], ["0.1", "0.95"]) == 10.0
+    assert R.censored_median(["1", "nan", "3"]) == 3.0
+
+
+def test_censored_median_of_one_value_is_that_value():
+    assert R.censored_median([4.0]) == 4.0 and math.isnan(R.censored_median([np.nan]))
+
+
+def test_run_scores_of_one_evaluation_and_integer_metrics(tmp_path):
+    d = tmp_path / "one"
+    d.mkdir()
+    (d / "metrics.csv").write_text("env_steps,eval_success_rate\n10,1\n")
+    out = R.run_scores([d])
+    assert out["final"].dtype == np.float64 and out["final"].tolist() == [1.0] and out["mean"].tolist() == [1.0]
+
+
+def test_report_defaults_nested_output_nested_runs_and_one_evaluation(tmp_path):
+    root = tmp_path / "runs"
+    write_run(root / "deep/sac_s0", [(10, 0.5, -1), (20, 1.0, 0)], cfg("sac", 0))
+    write_run(root / "deep/sac_s1", [(10, 0.0, -2), (20, 0.25, -1)], cfg("sac", 1))
+    write_run(root / "ddpg_s0", [(20, 1.0, 0)], cfg("ddpg", 0))
+    out = R.report(root, tmp_path / "a/b", metrics=["eval_success_rate"], level=0.5, plots=False)
+    assert (tmp_path / "a/b/report.csv").exists()
+    sac = [r for r in out["rows"] if r["group"] == "algo=sac"]
+    assert sac[1] == {"group": "algo=sac", "metric": "eval_success_rate", "env_steps": 20,
+                      **R.describe([1.0, 0.25], 10_000, 0, 0.5)}
+    assert [t["run"] for t in out["thresholds"]] == ["ddpg_s0", "deep/sac_s0", "deep/sac_s1"]
+    assert out["thresholds"][0]["env_steps"] == 20
+
+
+def test_the_curves_are_seven_by_four_inches_at_120_dpi_with_the_groups_named(tmp_path):
+    import struct
+
+    root = two_groups(tmp_path / "runs")
+    R._plot(R.group_runs(R.find_runs(root)), "eval_return", tmp_path / "c")
+    w, h = struct.unpack(">II", (tmp_path / "c.png").read_bytes()[16:24])
+    assert (w, h) == (840, 480)
+    svg = (tmp_path / "c.svg").read_text()
+    assert "algo=sac" in svg and "algo=ddpg" in svg

@@ -581,3 +581,22 @@ def test_the_curves_are_seven_by_four_inches_at_120_dpi_with_the_groups_named(tm
     assert (w, h) == (840, 480)
     svg = (tmp_path / "c.svg").read_text()
     assert "algo=sac" in svg and "algo=ddpg" in svg
+
+
+def test_a_root_with_its_own_metrics_is_the_one_run(tmp_path):
+    write_run(tmp_path, [(1, 0.0, 0.0)])
+    write_run(tmp_path / "inner", [(1, 0.0, 0.0)])
+    assert R.find_runs(tmp_path) == [tmp_path]
+
+
+def test_group_keys_ignore_the_order_of_config_keys_and_seeds_sort_numerically_unseeded_last(tmp_path):
+    a = write_run(tmp_path / "a", [(1, 0.0, 0.0)], {"train": {"seed": 1, "algo": "sac", "lr": 0.1}})
+    b = write_run(tmp_path / "b", [(1, 0.0, 0.0)], {"train": {"lr": 0.1, "algo": "sac", "seed": 0}})
+    assert R.group_runs([a, b]) == {"sac": [b, a]}
+    z = write_run(tmp_path / "z_s0", [(1, 0.0, 0.0)])
+    y = write_run(tmp_path / "z_s1", [(1, 0.0, 0.0)])
+    z_none = write_run(tmp_path / "q/z", [(1, 0.0, 0.0)])
+    assert R.group_runs([z_none, y, z]) == {"runs": [z, y, z_none]}
+    y2 = write_run(tmp_path / "p/a_s1", [(1, 0.0, 0.0)], {"train": {"seed": 1}})
+    z2 = write_run(tmp_path / "p/z_s0", [(1, 0.0, 0.0)], {"train": {"seed": 0}})
+    assert R.group_runs([y2, z2]) == {"runs": [z2, y2]}

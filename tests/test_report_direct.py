@@ -531,7 +531,7 @@ def test_format_summary_of_one_group():
 
 
 def test_describe_and_the_bootstraps_default_to_ten_thousand_resamples_with_seed_zero():
-    x = [0.3, 1.9, -0.4, 2.5, 0.8]
+    x = [0.31, 1.97, -0.43, 2.59, 0.83, 1.21, -1.7, 0.05, 3.3, 0.66, -0.2, 1.49]  # nearly all resampled means distinct
     expected = R.bootstrap_ci(x, 10_000, 0, 0.95)
     assert R.bootstrap_ci(x) == expected and R.bootstrap_ci(x, 10_001) != expected
     assert R.bootstrap_ci(x, seed=1) != expected

@@ -600,3 +600,8 @@ def test_group_keys_ignore_the_order_of_config_keys_and_seeds_sort_numerically_u
     y2 = write_run(tmp_path / "p/a_s1", [(1, 0.0, 0.0)], {"train": {"seed": 1}})
     z2 = write_run(tmp_path / "p/z_s0", [(1, 0.0, 0.0)], {"train": {"seed": 0}})
     assert R.group_runs([y2, z2]) == {"runs": [z2, y2]}
+
+
+def test_welch_and_the_bootstrap_difference_read_numbers_as_text():
+    assert R.welch_diff_ci(["0", "2"], ["5", "5"]) == R.welch_diff_ci([0.0, 2.0], [5.0, 5.0])
+    assert R.bootstrap_diff_ci(["0", "1"], ["5", "5"]) == (-5.0, -4.0)

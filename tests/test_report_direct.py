@@ -393,6 +393,27 @@ def test_a_section_only_some_algorithms_have_says_nothing_when_it_is_alike(tmp_p
     assert list(R.group_runs([sac, both])) == ["algo=sac", "algo=ddpg"]  # x.k: a section only ddpg has
 
 
+def test_a_field_absent_from_one_config_is_named_unless_its_whole_section_is(tmp_path):
+    """Only a *section* some algorithms lack says nothing; a field one config lacks (an older config) is named."""
+    row = [(1, 0.0, 0.0)]
+    # both have section sac, one lacks its field tau: tau is what tells them apart
+    a = write_run(tmp_path / "a", row, {**cfg("sac"), "sections": {"sac": {"alpha": 0.2, "tau": 0.005}}})
+    b = write_run(tmp_path / "b", row, {**cfg("sac"), "sections": {"sac": {"alpha": 0.2}}})
+    assert list(R.group_runs([a, b])) == ["tau=0.005", ""]
+    # the section is the path's second part, also for a field nested deeper in it
+    c = write_run(tmp_path / "c", row, {**cfg("hac"), "sections": {"hac": {"x": 1, "ddpg": {"lr": 0.5}}}})
+    d = write_run(tmp_path / "d", row, {**cfg("hac"), "sections": {"hac": {"x": 1}}})
+    assert list(R.group_runs([c, d])) == ["lr=0.5", ""]
+    # outside the sections nothing is skipped for being absent
+    e = write_run(tmp_path / "e", row, {**cfg("sac"), "env_kwargs": {"a": {"b": 1}}})
+    f = write_run(tmp_path / "f", row, cfg("sac"))
+    assert list(R.group_runs([e, f])) == ["b=1", ""]
+    # a path skipped for its section stops nothing: the fields after it are still compared
+    g = write_run(tmp_path / "g", row, {**cfg("sac", lr=1), "sections": {"sac": {"alpha": 0.2}}})
+    h = write_run(tmp_path / "h", row, cfg("ddpg", lr=2))
+    assert list(R.group_runs([g, h])) == ["algo=sac, lr=1", "algo=ddpg, lr=2"]
+
+
 def test_groups_of_runs_without_configs_go_by_name(tmp_path):
     runs = [write_run(tmp_path / n, [(1, 0.0, 0.0)]) for n in ("her_s1", "her_s0", "plain", "her_x")]
     groups = R.group_runs(runs)

@@ -263,7 +263,9 @@ def verify(work: Path, modules: list[str], tests: list[str], only: tuple[str, ..
             if failed:
                 test = "tests/" + failed[0].split("tests/", 1)[-1] if "tests/" in failed[0] else failed[0]
                 survivors[short] = f"killed by {test} (seen to fail with the mutant active)"
-            elif survivors[short].startswith("killed by"):
+            elif survivors[short].startswith("killed by") and any(
+                    survivors[short].startswith(f"killed by {t.split('::')[0]}") for t in tests):
+                # only a kill by one of these tests is withdrawn: a kill by another test was not re-checked
                 survivors[short] = UNJUDGED
             print(f"{short}: {'killed by ' + failed[0] if failed else 'survives'}")
     save_record(record)

@@ -2,6 +2,7 @@
 the torch thread count (both on by default, so both must leave a seeded run's results bit for bit)."""
 
 import dataclasses
+import os
 
 import gymnasium as gym
 import mujoco
@@ -120,7 +121,9 @@ def _ddpg_updates(threads: int) -> torch.Tensor:
 
 
 def test_two_threads_give_the_same_updates_and_run_as_one(tmp_path):
-    if train.default_torch_threads() < 2:
+    # the CPUs this process may use, not OMP_NUM_THREADS (`make test` sets 1 for its workers; the test sets its own)
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    if cpus < 2:
         pytest.skip("one core: nothing to compare")
     assert torch.equal(_ddpg_updates(1), _ddpg_updates(2))
     before = torch.get_num_threads()

@@ -263,12 +263,17 @@ def verify(work: Path, modules: list[str], tests: list[str], only: tuple[str, ..
             if failed:
                 test = "tests/" + failed[0].split("tests/", 1)[-1] if "tests/" in failed[0] else failed[0]
                 survivors[short] = f"killed by {test} (seen to fail with the mutant active)"
-            elif survivors[short].startswith("killed by") and any(
-                    survivors[short].startswith(f"killed by {t.split('::')[0]}") for t in tests):
+            elif survivors[short].startswith("killed by") and _killed_by_one_of(survivors[short], tests):
                 # only a kill by one of these tests is withdrawn: a kill by another test was not re-checked
                 survivors[short] = UNJUDGED
             print(f"{short}: {'killed by ' + failed[0] if failed else 'survives'}")
     save_record(record)
+
+
+def _killed_by_one_of(verdict: str, tests: list[str]) -> bool:
+    """Whether ``verdict`` ("killed by TEST (seen ...)") names one of ``tests``: a file, or a test id in one."""
+    killer = verdict.removeprefix("killed by ").split(" ", 1)[0]
+    return any(killer == t or killer.startswith((t + "::", t + "[")) for t in tests)
 
 
 # ------------------------------------------------------------------------------------- the record

@@ -126,23 +126,22 @@ class TopShare:
     ``members`` (increasing indices into ``priorities``) are the candidates. The pool is the ``hi_ratio`` share of
     them with the highest priority, in the order of a stable sort of the negated priorities (ties by index), so
     ``draw`` returns exactly ``members[prioritised_indices(priorities[members], n, rng, hi_ratio)]`` for the same
-    ``rng``. ``update`` re-files changed entries: O(log N) each, where a fresh sort is O(N log N) per draw.
+    ``rng``. ``update`` re-files only the changed entries (a search, a delete and an insert in one sorted array),
+    where a fresh sort of every priority at every draw costs O(N log N).
 
-    Priorities must be finite and >= 0 (triplet losses are): each entry is filed under one integer,
-    ``-bits(p) * 2**shift + index``, since for non-negative floats the IEEE-754 bit pattern orders as the value does.
+    Priorities must be finite and >= 0 (triplet losses are). Each entry is filed under the complex number
+    ``-p + 1j * index``: NumPy orders complex numbers by real part, then imaginary part, which is exactly the
+    stable sort's order (larger ``p`` first, ties by index; indices below 2**53 are exact in a float).
     """
 
     def __init__(self, priorities, members, hi_ratio: float = 0.5):
-        from sortedcontainers import SortedList
-
-        self.members = np.asarray(members)
+        self.members = np.asarray(members, dtype=np.int64)
         if self.members.size == 0:
             raise ValueError("no states to sample from")
         values = self._checked(np.asarray(priorities, dtype=np.float64)[self.members])
-        self.shift = max(1, int(self.members.max()).bit_length())
-        self.mask = (1 << self.shift) - 1
-        self.key = dict(zip(self.members.tolist(), self._keys(self.members, values), strict=True))
-        self.order = SortedList(self.key.values())
+        self.value = np.full(int(self.members.max()) + 1, np.nan)   # NaN: not a candidate
+        self.value[self.members] = values + 0.0                      # + 0.0 turns -0.0 into 0.0
+        self.order = np.sort(self._keys(self.members, self.value[self.members]))
         self.top = max(1, int(np.ceil(hi_ratio * self.members.size)))
 
     @staticmethod
@@ -159,23 +158,35 @@ class TopShare:
                              "use prioritised_indices")
         return values
 
-    def _keys(self, indices, values) -> list[int]:
-        bits = (np.asarray(values, dtype=np.float64) + 0.0).view(np.int64)   # + 0.0 turns -0.0 into 0.0
-        return [(-b << self.shift) + i for b, i in zip(bits.tolist(), np.asarray(indices).tolist(), strict=True)]
+    @staticmethod
+    def _keys(indices, values) -> np.ndarray:
+        keys = np.empty(len(indices), dtype=np.complex128)
+        keys.real, keys.imag = -values, indices
+        return keys
 
     def draw(self, n: int, rng: np.random.Generator) -> np.ndarray:
-        order, mask = self.order, self.mask
-        return np.array([order[j] & mask for j in rng.integers(0, self.top, n)], dtype=np.int64)
+        return self.order[rng.integers(0, self.top, n)].imag.astype(np.int64)
 
     def update(self, indices, values) -> None:
         """Set ``priorities[indices] = values`` (NumPy's rule for repeated indices: the last one wins)."""
-        values = self._checked(np.asarray(values, dtype=np.float64))
-        for i, k in zip(np.asarray(indices).tolist(), self._keys(indices, values), strict=True):
-            old = self.key.get(i)
-            if old is not None and old != k:   # None: not a candidate (no triplet starts there)
-                self.order.remove(old)
-                self.order.add(k)
-                self.key[i] = k
+        indices = np.asarray(indices, dtype=np.int64).ravel()
+        values = self._checked(np.asarray(values, dtype=np.float64).ravel())
+        if indices.shape != values.shape:
+            raise ValueError(f"one value per index needed; got {indices.size} indices and {values.size} values")
+        _, first_from_end = np.unique(indices[::-1], return_index=True)
+        last = indices.size - 1 - first_from_end          # the last occurrence of each index
+        i, v = indices[last], values[last] + 0.0
+        inside = (i >= 0) & (i < self.value.size)         # outside: not a candidate, nothing to re-file
+        i, v = i[inside], v[inside]
+        old = self.value[i]
+        moved = ~np.isnan(old) & (old != v)               # NaN: not a candidate (no triplet starts there)
+        i, v, old = i[moved], v[moved], old[moved]
+        if i.size == 0:
+            return
+        kept = np.delete(self.order, np.searchsorted(self.order, self._keys(i, old)))
+        new = np.sort(self._keys(i, v))
+        self.order = np.insert(kept, np.searchsorted(kept, new), new)
+        self.value[i] = v
 
 
 def active_probability(success_rate: float) -> float:

@@ -69,6 +69,12 @@ def test_the_sorted_pool_draws_what_a_fresh_stable_sort_would_through_ties_and_r
         TopShare(-p, members)
     with pytest.raises(ValueError, match="finite priorities >= 0"):
         pool.update([members[0]], [np.nan])
+    with pytest.raises(ValueError, match="one value per index"):
+        pool.update([members[0], members[1]], [0.5])
+    outside = [m for m in (-1, 0, 39, 40, 10**6) if m not in set(members.tolist())]
+    before = pool.order.copy()
+    pool.update(outside, np.full(len(outside), 9.0))   # not candidates: nothing to re-file, nothing wraps around
+    np.testing.assert_array_equal(pool.order, before)
     zero = TopShare(np.array([0.0, -0.0, 0.0, 1.0]), np.arange(4))   # -0.0 files as 0.0: ties by index
     np.testing.assert_array_equal(zero.draw(6, np.random.default_rng(0)),
                                   prioritised_indices(np.array([0.0, -0.0, 0.0, 1.0]), 6, np.random.default_rng(0)))

@@ -14,8 +14,9 @@ overrides: {time_scales: [10, 10], updates_per_episode: 40, ddpg.normalise_input
             regularisation.c: 10, hac_reg.low_reward: dense, hac_reg.dense_scale: 0.1, hac_reg.ranking: loss,
             hac_reg.active: true, hac_reg.offsets: measured, regularisation.lr: 0.0001,
             regularisation.steps_per_update: 50000}
+# (arms run in this order, every seed of one before the next: the switches the question needs first)
 configs:
   - {arm: hess}
-  - {arm: hess_sparse_low_level, hac_reg.low_reward: sparse}
   - {arm: hess_no_active, hac_reg.active: false}
   - {arm: hess_critic_anchors, hac_reg.ranking: critic}
+  - {arm: hess_sparse_low_level, hac_reg.low_reward: sparse}

@@ -140,7 +140,7 @@ class TopShare:
             raise ValueError("no states to sample from")
         values = self._checked(np.asarray(priorities, dtype=np.float64)[self.members])
         self.value = np.full(int(self.members.max()) + 1, np.nan)   # NaN: not a candidate
-        self.value[self.members] = values + 0.0                      # + 0.0 turns -0.0 into 0.0
+        self.value[self.members] = values                            # (-0.0 and 0.0 compare equal: ties by index)
         self.order = np.sort(self._keys(self.members, self.value[self.members]))
         self.top = max(1, int(np.ceil(hi_ratio * self.members.size)))
 
@@ -175,7 +175,7 @@ class TopShare:
             raise ValueError(f"one value per index needed; got {indices.size} indices and {values.size} values")
         _, first_from_end = np.unique(indices[::-1], return_index=True)
         last = indices.size - 1 - first_from_end          # the last occurrence of each index
-        i, v = indices[last], values[last] + 0.0
+        i, v = indices[last], values[last]
         inside = (i >= 0) & (i < self.value.size)         # outside: not a candidate, nothing to re-file
         i, v = i[inside], v[inside]
         old = self.value[i]

@@ -15,11 +15,13 @@ import torch
 from messages import full
 from torch import nn
 
+from hrl_edu import regularisation
 from hrl_edu.regularisation import (
     LatentCounts,
     LatentPotential,
     RegularisationConfig,
     Representation,
+    TopShare,
     active_probability,
     attempt_reach,
     cell_future_counts,
@@ -329,3 +331,38 @@ def test_state_dict_of_a_fresh_representation_loads_as_fresh_and_phi_old_stays_f
     trained.update(states, np.zeros(10))
     fresh.load_state_dict(trained.state_dict())
     assert frozen(fresh.phi_old)
+
+
+# ------------------------------------------------------------------------- the sorted pool
+
+
+def test_top_share_of_two_members_is_the_larger_alone_and_its_messages_name_the_bad_values():
+    pool = TopShare(np.array([0.2, 0.9]), np.array([0, 1]), hi_ratio=0.5)   # ceil(0.5 * 2) = 1: only the larger
+    assert pool.draw(50, np.random.default_rng(0)).tolist() == [1] * 50
+    with pytest.raises(ValueError, match=full("no states to sample from")):
+        TopShare(np.ones(3), np.array([], int))
+    bad = np.array([0.0, 0.5, -2.0, np.nan, 3.0, -4.0, np.inf, -5.0])   # 0 and 0.5 are allowed, the first 3 bad shown
+    with pytest.raises(ValueError, match=full("TopShare needs finite priorities >= 0 (triplet losses); "
+                                              "got [-2. nan -4.]; use prioritised_indices")):
+        TopShare(bad, np.arange(8))
+    with pytest.raises(ValueError, match=full("one value per index needed; got 2 indices and 1 values")):
+        pool.update([0, 1], [0.5])
+
+
+@pytest.mark.parametrize("hi_ratio", [0.25, 0.5])
+def test_update_draws_from_the_pool_with_the_configs_share_and_re_sorts_priorities_it_cannot_file(hi_ratio,
+                                                                                                 monkeypatch):
+    monkeypatch.setattr(regularisation, "SORTED_POOL_MIN", 0)   # the pool even for a tiny store
+    rng = np.random.default_rng(0)
+    states = np.cumsum(rng.normal(0, 0.3, (120, 3)), 0)
+    ep_ids = np.repeat(np.arange(3), 40)
+    given = rng.uniform(0, 1, 120)
+    given_negative = given.copy()
+    given_negative[5] = -1.0                   # not a triplet loss: the pool cannot file it, so the update re-sorts
+    for p in (given, given_negative):
+        out = {}
+        for sorted_pool in (True, False):
+            cfg = RegularisationConfig(c=5, steps_per_update=20, batch_size=8, hidden=(6,), hi_ratio=hi_ratio,
+                                       sorted_pool=sorted_pool)
+            out[sorted_pool] = Representation(3, cfg, seed=2).update(states, ep_ids, p)["priorities"]
+        np.testing.assert_array_equal(out[True], out[False])

@@ -146,9 +146,9 @@ def check_sparse_reward(fn) -> bool:
     Must work on any leading shape (HER calls it on whole batches) and test each dimension on its own.
     """
     thr = np.array([0.1, 0.5])
-    achieved = np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [1.0, 1.0], [0.0, 0.0]])
-    desired = np.array([[0.05, 0.45], [0.12, 0.0], [0.0, 0.55], [1.0, 1.0], [0.09, -0.49]])
-    want = np.array([0.0, -1.0, -1.0, 0.0, 0.0])
+    achieved = np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [1.0, 1.0], [0.0, 0.0], [0.0, 0.0]])
+    desired = np.array([[0.05, 0.45], [0.12, 0.0], [0.0, 0.55], [1.0, 1.0], [0.09, -0.49], [0.0, 0.5]])
+    want = np.array([0.0, -1.0, -1.0, 0.0, 0.0, -1.0])   # the last row sits exactly at its threshold: not reached
     try:
         got = fn(achieved, desired, thr)
     except NotImplementedError:
@@ -160,7 +160,8 @@ def check_sparse_reward(fn) -> bool:
     if len(bad):
         k = bad[0]
         hint = ("the test is per dimension, |a_k - d_k| < thr_k for every k, not a Euclidean distance"
-                if k in (0, 4) else "a single coordinate beyond its threshold means failure (-1)")
+                if k in (0, 4) else "exactly at the threshold is not within it: |a_k - d_k| < thr_k, strictly"
+                if k == 5 else "a single coordinate beyond its threshold means failure (-1)")
         raise AssertionError(f"row {k}: achieved {achieved[k]}, desired {desired[k]}, threshold {thr}: expected "
                              f"{want[k]}, got {got[k]} ({hint})")
     batch = np.random.default_rng(0).uniform(-1, 1, size=(3, 4, 2))
@@ -248,7 +249,7 @@ def check_future_strategy(fn) -> bool:
         start, length = ep_start[slot], ep_len[slot]
         allowed = {(start + j) % capacity for j in range(offset(slot, start), length)}
         assert picks == allowed, (f"slot {slot}: over 400 draws you returned {sorted(picks)}, but every slot of "
-                                  f"{sorted(allowed)} should come up (uniform on t..T-1, t itself included)")
+                                  f"{sorted(int(a) for a in allowed)} should come up (uniform on t..T-1, t itself included)")
     counts = np.bincount(got[idx == 8], minlength=capacity)[[8, 9, 0, 1]]
     assert counts.min() > 60, f"slot 8's four future slots were drawn {counts.tolist()} times in 400: not uniform"
     print("correct: uniform on the transition's own future, itself included, across the ring's wrap")
@@ -320,7 +321,8 @@ def check_hindsight_action(fn) -> bool:
         _returned(fn, got)
         want = hac.hindsight_action(level, a, reached, ach)
         assert np.allclose(np.asarray(got, dtype=np.float64), want), (
-            f"level {level}, action {a}, reached={reached}, achieved {ach}: expected {want.tolist()}, got {np.asarray(got).tolist()} "
+            f"level {level}, action {a}, reached={reached}, achieved {ach}: expected {np.round(np.asarray(want, dtype=np.float64), 4).tolist()}, "
+            f"got {np.round(np.asarray(got, dtype=np.float64), 4).tolist()} "
             + ("(level 0 stores what it executed)" if level == 0 else
                "(a reached subgoal is kept; a missed one is replaced by what was achieved)"))
     print("correct: the subgoal if reached, else what the level below achieved; level 0 keeps its action")
@@ -506,7 +508,8 @@ def check_curriculum_probs(fn) -> bool:
     from hrl_edu import curriculum
 
     cases = [(np.array([0.0, 1.5, 3.0]), 0.5), (np.array([2.0, 2.0]), 1.0), (np.array([0.1, 2.9, 1.0, 0.5]), 0.01),
-             (np.array([1.0, 2.0, 3.0]), 1000.0)]
+             (np.array([1.0, 2.0, 3.0]), 1000.0),
+             (np.array([8.0, 9.5, 9.0]), 0.01)]   # exp(-800) is 0 in float64: without the max subtracted, 0 / 0
     for D, tau in cases:
         try:
             got = fn(D.copy(), tau)

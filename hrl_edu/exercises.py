@@ -21,8 +21,7 @@ def _attempt(fn, *args):
     try:
         got = fn(*args)
     except NotImplementedError:
-        print(f"{fn.__name__}: not solved yet (it raises NotImplementedError). Replace the stub and run again.")
-        return False, None
+        return _not_solved(getattr(fn, "__name__", "your function")), None
     _returned(fn, got)
     return True, got
 

@@ -11,6 +11,7 @@ function), plus one wrong answer per further hint a checker names.
 from __future__ import annotations
 
 import contextlib
+import functools
 import io
 import json
 import sys
@@ -86,6 +87,9 @@ def _answers() -> dict[str, dict]:
     more = _more_wrong_answers()
     for name, (right, wrong, _) in tc.ANSWERS.items():
         out[name] = {"right": right, "typical wrong": wrong, "stub": tc.stub, "returns None": tc.returns_none,
+                     # callables without a __name__ (a partial, a callable object): the feedback says "your function"
+                     "stub without a name": functools.partial(tc.stub),
+                     "returns None without a name": functools.partial(tc.returns_none),
                      **more.get(name, {})}
     return out
 
@@ -127,9 +131,11 @@ def test_the_feedback_separates_right_from_wrong():
     # "not solved yet", every other answer raises an AssertionError with a message
     for name, answers in _golden().items():
         assert answers["right"][:2] == ["returned", True] and answers["right"][2].startswith("correct"), name
-        assert answers["stub"][:2] == ["returned", False] and "not solved yet" in answers["stub"][2], name
+        for k in ("stub", "stub without a name"):
+            assert answers[k][:2] == ["returned", False] and "not solved yet" in answers[k][2], (name, k)
+        assert answers["stub without a name"][2].startswith("your function: not solved yet"), name
         for k, v in answers.items():
-            if k not in ("right", "stub"):
+            if k not in ("right", "stub", "stub without a name"):
                 assert v[:2] == ["raised", "AssertionError"] and v[2], (name, k, v)
 
 

@@ -77,7 +77,7 @@ def _more_wrong_answers() -> dict[str, dict]:
         "check_saturation": {"share below 3": lambda u: float(np.mean(np.abs(u) < 3))},
         "check_verdict": {f"{k}={v}": (lambda kw: (lambda a, b: tc._verdict(a, b, **kw)))({k: v})
                           for k, v in (("z", True), ("pooled", True), ("ddof", 0))},
-        "check_goal_dims": {"always None": lambda o, g: None, "first dims": lambda o, g: np.arange(g.shape[1])},
+        "check_goal_dims": {"first dims": lambda o, g: np.arange(g.shape[1])},   # None: the "returns None" answer
         "check_threshold": {"zero": lambda r, a: 0.0},
     }
 

@@ -17,7 +17,7 @@ what is learned and are switches, default off. Also printed: what 2 torch thread
 under the same random torques, against HAC's RK4 and against RK4 at half the step (an estimate of RK4's own
 integration error).
 
-    python benchmarks/bench_ant_speed.py                 # 5 repeats x 3 episodes: about 15 min of a core
+    python benchmarks/bench_ant_speed.py                 # 5 repeats x 3 episodes: about 20 min of a core
     python benchmarks/bench_ant_speed.py --quick         # smoke check
 """
 
@@ -55,6 +55,7 @@ ARMS = {
     "+ fast_act (the new default)": ({}, {}, True),
     "+ physics=fast (Euler)": ({"physics": "fast"}, {}, False),
     "+ batch_size=256": ({"physics": "fast"}, {"batch_size": "256"}, False),
+    "+ batch_size=128": ({"physics": "fast"}, {"batch_size": "128"}, False),
 }
 
 

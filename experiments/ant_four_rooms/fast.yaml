@@ -1,5 +1,5 @@
 # AntFourRooms-v0 with sweep.yaml's set-up and the speed switches of experiments/ant_reacher_fast (the ant's Euler
-# physics, batches of 256: 1.88x the env steps per CPU second in benchmarks/bench_ant_speed.py). Its own arm: the physics differ,
+# physics, batches of 256: 1.88x and 2.14x the env steps per CPU second in two runs of benchmarks/bench_ant_speed.py). Its own arm: the physics differ,
 # so its runs are not continuations of sweep.yaml's. Every run trains in one piece to 1M env steps.
 #   hrl-edu sweep experiments/ant_four_rooms/fast.yaml --out data/ant_four_rooms_fast --workers 2
 name: fast

@@ -167,6 +167,10 @@ def check_sparse_reward(fn) -> bool:
     got = np.asarray(fn(batch, batch + 0.2, thr))
     assert got.shape == (3, 4), f"a (3, 4, 2) batch of goals must give (3, 4) rewards; got {got.shape} (use axis=-1)"
     assert (got == -1).all(), "0.2 off in x (threshold 0.1) is a failure everywhere"
+    below = np.asarray(fn(np.array([[0.1, 0.0]]), np.array([[-0.1, 0.0]]), thr), dtype=np.float64).reshape(-1)
+    assert below.tolist() == [-1.0], (f"achieved [0.1, 0.0], desired [-0.1, 0.0], threshold {thr}: expected [-1.0], "
+                                      f"got {below.tolist()} (the distance is |a_k - d_k|, np.abs of the difference: "
+                                      "a desired goal below the achieved one is as far as one above)")
     print("correct: 0 only where every coordinate is within its threshold, on any batch shape")
     return True
 
@@ -251,6 +255,7 @@ def check_future_strategy(fn) -> bool:
                                   f"{sorted(int(a) for a in allowed)} should come up (uniform on t..T-1, t itself included)")
     counts = np.bincount(got[idx == 8], minlength=capacity)[[8, 9, 0, 1]]
     assert counts.min() > 60, f"slot 8's four future slots were drawn {counts.tolist()} times in 400: not uniform"
+    assert counts.max() < 130, f"slot 8's four future slots were drawn {counts.tolist()} times in 400: not uniform"
     print("correct: uniform on the transition's own future, itself included, across the ring's wrap")
     return True
 

@@ -252,7 +252,13 @@ def test_bounded_critic_tolerance_is_1e_6_absolute():
     steep = lambda x, H, q0: _bounded(1.02 * np.asarray(x, dtype=float), H, q0)  # noqa: E731
     x = np.linspace(-30, 30, 13)
     assert all(1e-3 < np.abs(steep(x, H, q0) - _bounded(x, H, q0)).max() < 1 for H, q0 in ((10, -0.067), (25, -0.067)))
-    rejects(ex.check_bounded_critic, steep, match="differs from -H sigmoid")
+    worst = np.abs(steep(x, 10, -0.067) - _bounded(x, 10, -0.067)).max()
+    rejects(ex.check_bounded_critic, steep, match=rf"^H=10: differs from -H sigmoid\(x \+ b\) by up to {worst:.2e}$")
+
+
+def test_bounded_critic_accepts_a_squeezed_output():
+    # one input gives a 0-d array here: x = 0's value is still read
+    accepts(ex.check_bounded_critic, lambda x, H, q0: np.squeeze(_bounded(x, H, q0)))
 
 
 def test_bounded_critic_bounds_are_minus_h_and_0_to_1e_9():

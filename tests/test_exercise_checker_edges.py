@@ -204,6 +204,9 @@ def _future_counted(counts_of_slot_8):
 def test_future_strategy_uniformity_needs_more_than_60_of_400():
     accepts(ex.check_future_strategy, _future_counted([113, 113, 113, 61]))
     rejects(ex.check_future_strategy, _future_counted([114, 113, 113, 60]), match=r"drawn \[114, 113, 113, 60\]")
+    # and fewer than 130: a draw rounded to the nearest slot gives its middle slots about 133 each
+    accepts(ex.check_future_strategy, _future_counted([129, 91, 90, 90]))
+    rejects(ex.check_future_strategy, _future_counted([130, 90, 90, 90]), match=r"drawn \[130, 90, 90, 90\]")
 
 
 # ------------------------------------------------------------------------------------ tutorial 07: superiority

@@ -14,6 +14,8 @@ a correct measurement gives (:data:`EXPECTED`), and the printed feedback compare
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 
 
@@ -707,8 +709,30 @@ def check_verdict(fn) -> bool:
                              f"{got[k]!r}" + (f": that is {slip}" if slip else
                              ". Welch: se^2 = var(a)/n_a + var(b)/n_b (ddof=1), Welch-Satterthwaite df, "
                              "half-width t_0.975(df) * se; 'inconclusive' when the interval contains 0"))
+    # an alias taken before this check (`w = report.welch_diff_ci`) escapes the spy and the name test above
+    assert not _reaches(fn, original, *cases[0]), ("your function calls report.welch_diff_ci (under another name), "
+                                                   "which is the answer: compute the interval yourself")
     print("correct: a verdict that says 'inconclusive' whenever Welch's interval spans 0")
     return True
+
+
+def _reaches(fn, target, *args) -> bool:
+    """Whether ``fn(*args)`` calls ``target``, by any name or path: a profile hook sees every Python call."""
+    hit = []
+
+    def hook(frame, event, _arg):
+        if event == "call" and frame.f_code is target.__code__:
+            hit.append(frame.f_code)
+
+    old = sys.getprofile()
+    sys.setprofile(hook)
+    try:
+        fn(*args)
+    except Exception:  # noqa: BLE001  (the answer already ran once above; only the calls matter here)
+        pass
+    finally:
+        sys.setprofile(old)
+    return bool(hit)
 
 
 EXERCISES: dict[str, list[tuple[str, str]]] = {

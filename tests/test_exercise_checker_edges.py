@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import io
+import sys
 
 import gymnasium as gym
 import numpy as np
@@ -411,6 +412,18 @@ def test_verdict_refuses_the_library_interval_behind_a_helper_or_a_global():
     from hrl_edu import report
 
     rejects(ex.check_verdict, lambda a, b: report.verdict(welch_diff_ci(a, b)), match="calls report.welch_diff_ci")
+
+
+_interval = welch_diff_ci   # an alias taken before the check swaps in its spy: only the profile hook sees the call
+
+
+def test_verdict_refuses_the_library_interval_under_another_name():
+    from hrl_edu import report
+
+    before = sys.getprofile()
+    rejects(ex.check_verdict, lambda a, b: report.verdict(_interval(a, b)),
+            match=r"calls report.welch_diff_ci \(under another name\)")
+    assert sys.getprofile() is before   # the hook is removed again
 
 
 # ------------------------------------------------------------------------------------ predict, then measure

@@ -32,7 +32,23 @@ switch), and records ``killed by <first failing test>`` for every survivor a tes
 time limit; a mutant's run stops after ``--timeout`` s of wall time (120 by default) and then counts as failed, so on
 a loaded machine raise it. Where the run's directory is gone (``build/`` is not committed), ``--verify`` first
 generates the mutants (mutmut's first step, no run) and takes the survivors to check from the record.
+
+A stopped run is finished without redoing what it tried (mutmut keeps which mutants it tried only in the run's
+directory) in two steps:
+
+    python tools/mutate.py --order --modules rchac > order.txt      # mutmut's order of trying, no mutant run
+    python tools/mutate.py --modules rchac --mutants untried.txt --note "..."   # run only the named mutants
+
+mutmut tries the mutants by their estimated time, the summed stats-run durations of the tests that executed
+each one's function (so a function's mutants come together, the cheapest functions first; equal times keep the
+source order); ``--order`` runs the stats step in the run's directory (which the later run reuses) and prints
+each mutant with that time, in that order, so a stopped run's tried mutants are a leading part of the list (check
+it against the record's survivors: they must all lie within it). ``--mutants FILE`` (one mutant name a line,
+``x_f__mutmut_3`` or the module-qualified name) runs only those, with the record's tests of the module, and adds
+their results to the module's record as the continuation of its earlier runs: the counts grow by the new
+results, the new survivors join the judged ones (as ``not judged yet``), ``not_run`` falls by the number tried.
 """
+
 
 from __future__ import annotations
 
@@ -148,6 +164,52 @@ class LoadSampler:
         self.samples.append(os.getloadavg()[0])
 
 
+# ------------------------------------------------------------------------------------- finishing a stopped run
+def order(work: Path, modules: list[str]) -> list[tuple[str, float]]:
+    """The mutants of ``modules`` (those FUNCTIONS names) in the order ``mutmut run`` tries them, each with its
+    estimated time: mutmut's own steps up to its stats run (kept in ``work``, so the next run there reuses it)."""
+    from mutmut import __main__ as mm
+    from mutmut.configuration import reset_config
+
+    here = os.getcwd()
+    os.chdir(work)
+    try:
+        reset_config()
+        mm.set_mutant_under_test("mutant_generation")
+        mm.config()
+        os.makedirs(mm.get_mutants_dir(), exist_ok=True)
+        mm.copy_src_dir()
+        mm.copy_also_copy_files()
+        sys.path[:] = [q for q in sys.path if Path(q or ".").resolve() != ROOT]  # the mutants, not the project
+        mm.setup_source_paths()
+        mm.store_lines_covered_by_tests()
+        mm.create_mutants(1)
+        mm.collect_or_load_stats(mm.get_mutant_runner(1), mutants_caught_by_type_checker={},
+                                 apply_config_invalidation=True)
+        names = [f"hrl_edu.{m.replace('/', '.')}.{g}" for m in modules for g in FUNCTIONS.get(m, (["*"], ""))[0]]
+        mutants, _ = mm.collect_source_file_mutation_data(mutant_names=names)
+        mutants = sorted(mutants, key=lambda x: mm.estimated_worst_case_time(x[1]))  # as mm._run sorts them
+        return [(name, mm.estimated_worst_case_time(name)) for _, name, _ in mutants]
+    finally:
+        os.chdir(here)
+
+
+def record_continuation(record: dict, module: str, statuses: dict[str, str], run: dict) -> None:
+    """Add the results of a run of named mutants (``statuses``) to a module's record of its earlier runs."""
+    entry = record["modules"][module]
+    c = Counter(statuses.values())
+    tried = sum(c[s] for s in KILLED | SURVIVED)
+    entry["killed"] += sum(c[s] for s in KILLED)
+    entry["survived"] += c["survived"]
+    entry["no_tests"] = entry.get("no_tests", 0) + c["no tests"]
+    entry["not_run"] -= tried
+    survivors = dict(entry.get("survivors", {}))
+    survivors.update({k.rsplit(".", 1)[-1]: survivors.get(k.rsplit(".", 1)[-1], UNJUDGED)
+                      for k, s in statuses.items() if s in SURVIVED})
+    entry["survivors"] = dict(sorted(survivors.items(), key=_natural))
+    entry.setdefault("runs", []).append(run)
+
+
 # ------------------------------------------------------------------------------------- verifying new tests
 def _verify_worker(work: Path, names: list[str], tests: list[str], timeout: int = 120) -> int:
     """Inside the run's mutants/: the tests with no mutant (no time limit: the imports are paid there), then with
@@ -203,9 +265,12 @@ def generate(work: Path) -> None:
     """Write the mutants of the run's modules into ``work/mutants`` without running them (mutmut's first step)."""
     from mutmut import __main__ as mm
 
+    from mutmut.configuration import reset_config
+
     here = os.getcwd()
     os.chdir(work)
     try:
+        reset_config()  # the run's pyproject.toml, not one read before (that would mutate every module)
         mm.set_mutant_under_test("mutant_generation")
         mm.config()
         os.makedirs(mm.get_mutants_dir(), exist_ok=True)
@@ -414,6 +479,36 @@ def write_report(record: dict) -> None:
     print(f"wrote {REPORT.relative_to(ROOT)}")
 
 
+def run_named(work: Path, args, record: dict) -> int:
+    """``--mutants FILE``: mutmut on the named mutants of one module, with the record's tests of it."""
+    if len(args.modules) != 1 or args.modules[0] not in record["modules"]:
+        raise SystemExit("--mutants takes one module that the record has")
+    module = args.modules[0]
+    prefix = f"hrl_edu.{module.replace('/', '.')}."
+    wanted = [line.split()[-1] for line in Path(args.mutants).read_text().splitlines() if line.strip()]
+    names = [n if n.startswith(prefix) else prefix + n for n in wanted]
+    _stage(work, args.modules, record["modules"][module]["tests"])
+    env = {**os.environ, "HRL_EDU_BUDGET": "smoke", "PYTHONPATH": ""}
+    start = time.time()
+    with LoadSampler() as load:
+        subprocess.run([sys.executable, "-m", "mutmut", "run", "--max-children", str(args.max_children), *names],
+                       cwd=work, env=env, check=False)
+    wall = time.time() - start
+    statuses = {k: v for k, v in results(work).get(module, {}).items() if k in set(names)}
+    untried = [k for k, v in statuses.items() if v not in KILLED | SURVIVED]
+    print(f"mutmut: {wall:.0f} s for {len(names)} mutants of {module}; {len(untried)} without a result")
+    run = {"date": datetime.now(timezone.utc).strftime("%Y-%m-%d"), "wall_s": round(wall),
+           "load_min": round(min(load.samples), 1), "load_max": round(max(load.samples), 1)}
+    if args.note:
+        run["note"] = args.note
+    record = load_record()  # as it is now: other runs may have written it while this one ran
+    record_continuation(record, module, statuses, run)
+    save_record(record)
+    print(summary_table(record))
+    write_report(record)
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--modules", nargs="+", default=MODULES, help="modules of hrl_edu (default: the maths modules)")
@@ -428,6 +523,11 @@ def main(argv=None) -> int:
     ap.add_argument("--only", nargs="+", default=["*"], help="with --verify: the survivors whose name matches a glob")
     ap.add_argument("--timeout", type=int, default=120,
                     help="with --verify: wall seconds a run with a mutant may take (over it counts as a failure)")
+    ap.add_argument("--order", action="store_true",
+                    help="print the mutants of --modules in mutmut's order of trying them (stats run, no mutant run)")
+    ap.add_argument("--mutants", metavar="FILE",
+                    help="run only the mutants FILE names (one a line) and add their results to the record")
+    ap.add_argument("--note", help="the note of the run in the record")
     ap.add_argument("--verify-worker", nargs="+", help=argparse.SUPPRESS)
     ap.add_argument("--names", nargs="*", default=[], help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -438,6 +538,16 @@ def main(argv=None) -> int:
         ap.error(f"unknown module(s) {unknown}; allowed: {' '.join(MODULES)}")
     record = load_record()
     work = workdir(args.modules)
+    if args.order:
+        if args.mutants or args.verify or len(args.modules) != 1:
+            ap.error("--order takes one module and no other action")
+        _stage(work, args.modules, record["modules"].get(args.modules[0], {}).get("tests", args.tests))
+        os.environ.update({"HRL_EDU_BUDGET": "smoke", "PYTHONPATH": ""})
+        for i, (name, t) in enumerate(order(work, args.modules), 1):
+            print(f"{i}\t{t:.3f}\t{name.rsplit('.', 1)[-1]}")
+        return 0
+    if args.mutants:
+        return run_named(work, args, record)
     if args.survivors:
         for module in args.modules:
             for name, status in results(work).get(module, {}).items():

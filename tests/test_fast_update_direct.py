@@ -268,3 +268,34 @@ def test_linear_layers_takes_only_linear_relu_stacks_with_biases():
 
 def test_sac_with_a_fixed_temperature():
     _agree(lambda fast: _sac(fast, autotune=False, alpha_init=0.2))
+
+
+def test_an_adam_with_decoupled_weight_decay_takes_its_own_step():
+    # the fused call is given no decoupled weight decay (it would decay through the gradient, L2-style): such an
+    # Adam must keep its own step, and the numbers then match the readable update's
+    def prepare(lrn):
+        lrn.critic_opt = torch.optim.Adam(lrn.critic.parameters(), lr=1e-2, weight_decay=0.5,
+                                          decoupled_weight_decay=True, fused=True)
+
+    _agree(lambda fast: _ddpg(fast), prepare)
+
+
+def test_a_capturable_adam_is_stepped_by_optimizer_step():
+    # capturable keeps Adam's step count on the device, which the fused call here does not handle: opt.step()
+    lrn = _ddpg(True)
+    lrn.critic_opt = opt = torch.optim.Adam(lrn.critic.parameters(), lr=1e-3, fused=True, capturable=True)
+    calls = []
+    opt.step = lambda *a, _step=opt.step, **k: (calls.append(1), _step(*a, **k))[1]
+    for b in _batches(3, 2):
+        lrn.update(b)
+    assert len(calls) == 3  # every update's, not only the first (which makes Adam's state)
+
+
+def test_an_adam_with_two_parameter_groups_takes_its_own_step():
+    # two groups with their own learning rates: only Optimizer.step knows them
+    def prepare(lrn):
+        params = list(lrn.critic.parameters())
+        lrn.critic_opt = torch.optim.Adam([{"params": params[:2]}, {"params": params[2:], "lr": 1e-2}],
+                                          lr=1e-3, fused=True)
+
+    _agree(lambda fast: _ddpg(fast), prepare)

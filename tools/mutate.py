@@ -45,8 +45,11 @@ source order); ``--order`` runs the stats step in the run's directory (which the
 each mutant with that time, in that order, so a stopped run's tried mutants are a leading part of the list (check
 it against the record's survivors: they must all lie within it). ``--mutants FILE`` (one mutant name a line,
 ``x_f__mutmut_3`` or the module-qualified name) runs only those, with the record's tests of the module, and adds
-their results to the module's record as the continuation of its earlier runs: the counts grow by the new
-results, the new survivors join the judged ones (as ``not judged yet``), ``not_run`` falls by the number tried.
+their results to the module's record as the continuation of its earlier runs. The file must name every mutant
+the earlier runs had not tried; where the record cannot tell which those were (it keeps the survivors, not the
+killed), name the superset the order allows (each function's mutants past its last recorded survivor): a
+mutant tried again counts once. The new survivors join the judged ones (as ``not judged yet``), every other
+mutant with a result counts as killed, and a named mutant left without a result as not run.
 """
 
 
@@ -195,17 +198,22 @@ def order(work: Path, modules: list[str]) -> list[tuple[str, float]]:
 
 
 def record_continuation(record: dict, module: str, statuses: dict[str, str], run: dict) -> None:
-    """Add the results of a run of named mutants (``statuses``) to a module's record of its earlier runs."""
+    """Add the results of a run of named mutants (``statuses``) to a module's record of its earlier runs.
+
+    The named mutants hold every mutant the earlier runs had not tried, and may hold some they had (where the
+    record cannot tell which): a mutant tried again counts once. The new survivors join the record's; the module's
+    mutants not among the survivors and with a result are killed; a named mutant without a result counts as not run.
+    """
     entry = record["modules"][module]
-    c = Counter(statuses.values())
-    tried = sum(c[s] for s in KILLED | SURVIVED)
-    entry["killed"] += sum(c[s] for s in KILLED)
-    entry["survived"] += c["survived"]
-    entry["no_tests"] = entry.get("no_tests", 0) + c["no tests"]
-    entry["not_run"] -= tried
-    survivors = dict(entry.get("survivors", {}))
-    survivors.update({k.rsplit(".", 1)[-1]: survivors.get(k.rsplit(".", 1)[-1], UNJUDGED)
-                      for k, s in statuses.items() if s in SURVIVED})
+    old = entry.get("survivors", {})
+    short = {k: k.rsplit(".", 1)[-1] for k in statuses}
+    new_survived = [short[k] for k, s in statuses.items() if s == "survived" and short[k] not in old]
+    new_no_tests = [short[k] for k, s in statuses.items() if s == "no tests" and short[k] not in old]
+    entry["survived"] += len(new_survived)
+    entry["no_tests"] = entry.get("no_tests", 0) + len(new_no_tests)
+    entry["not_run"] = sum(s not in KILLED | SURVIVED for s in statuses.values())
+    entry["killed"] = entry["mutants"] - entry["survived"] - entry["no_tests"] - entry["not_run"]
+    survivors = {**old, **{n: UNJUDGED for n in new_survived + new_no_tests}}
     entry["survivors"] = dict(sorted(survivors.items(), key=_natural))
     entry.setdefault("runs", []).append(run)
 

@@ -117,6 +117,15 @@ def test_lower_goal_is_start_plus_rho_times_the_action_and_the_top_level_remembe
     np.testing.assert_array_equal(absolute._lower_goal(1, np.array([0.3, 0.4]), np.ones(2)), [0.3, 0.4])
 
 
+
+def test_lower_goal_scales_an_action_that_is_not_plus_or_minus_one_by_rho():
+    # |action| != 1, so rho * action and rho / action differ
+    agent, env = _agent()
+    env.close()
+    agent.offset_scale, agent._training = 0.5, False
+    goal = agent._lower_goal(0, np.array([2.0, -0.5]), np.array([0.25, 0.25], np.float32))
+    np.testing.assert_allclose(goal, [0.25 + 0.5 * 2.0, 0.25 - 0.5 * 0.5])
+
 def test_achieved_action_is_the_offset_over_rho_clipped_to_the_box_unless_offsets_are_the_box():
     agent, env = _agent(offsets="measured", subgoal_bound=0.5)
     env.close()
@@ -657,3 +666,88 @@ def test_run_episode_passes_on_step_and_update_through_and_updates_by_default():
     agent.run_episode(env, train=True, seed=1)
     assert agent.n_updates > 0  # update=True by default
     env.close()
+
+
+# ------------------------------------------------------------------------- the episode's bookkeeping
+def _scripted_episodes(monkeypatch, splits=(), successes=(), states=()):
+    """HAC's episode replaced by a script: each call stores the next entry of ``states`` (a list of states, as
+    _step_env would), leaves the next split of hit tallies and reports the next success; phi never updates."""
+    from hrl_edu import hac
+
+    splits, successes, states = iter(splits), iter(successes), iter(states)
+
+    def episode(self, env, train, seed=None, on_step=None, *, update=True):
+        played = next(states, [])
+        for s in played:
+            p = self._store_pos
+            self._store_s[p] = s
+            self._store_pos = (p + 1) % self.hr.store_size
+            self._store_n = min(self._store_n + 1, self.hr.store_size)
+        self._split = next(splits, {})
+        if train:
+            self.train_episodes += 1
+        return {"steps": len(played), "is_success": next(successes, 0.0)}
+
+    monkeypatch.setattr(hac.HAC, "run_episode", episode)
+
+
+def test_evaluation_episodes_add_up_hits_attempts_and_distances_per_kind(monkeypatch):
+    agent, env = _agent()
+    env.close()
+    _scripted_episodes(monkeypatch, splits=[{"policy": [1.0, 3.0, 0.5]},
+                                            {"policy": [2.0, 4.0, 1.5], "active": [0.0, 1.0, 2.0]}])
+    agent.run_episode(None, train=False)
+    agent.run_episode(None, train=False)
+    assert agent._eval_split == {"policy": [3.0, 7.0, 2.0], "active": [0.0, 1.0, 2.0]}
+    assert agent.train_episodes == 0 and not agent._recent  # evaluation leaves the training tallies alone
+
+
+def test_a_training_episode_counts_the_novelty_of_the_states_it_stored_across_the_ring(monkeypatch):
+    agent, env = _agent(store_size=4)
+    env.close()
+    agent.rep = _FakeRep(agent.rep.config, [])  # phi(s) = (s_0, s_1); cells of side 3
+    a, b, c = ([x, 0.5, 0, 0] for x in (0.5, 4.0, 7.0))  # cells (0, 0), (1, 0), (2, 0)
+    agent._store_s[2] = c  # an older state, in the slot before the episode's first
+    agent._store_n, agent._store_pos = 3, 3
+    _scripted_episodes(monkeypatch, states=[[a, b]])  # stored in slots 3 and 0
+    agent.run_episode(None, train=True)
+    np.testing.assert_array_equal(agent.novelty.count(np.array([a, b, c])[:, :2]), [1, 1, 0])
+
+
+@pytest.mark.parametrize("novelty, recomputed_at", [("future", [2, 4]), ("visits", [])])
+def test_the_future_table_is_recomputed_every_future_every_training_episodes(monkeypatch, novelty, recomputed_at):
+    agent, env = _agent(novelty=novelty, future_every=2)
+    env.close()
+    agent.rep = _FakeRep(agent.rep.config, [])
+    _scripted_episodes(monkeypatch)
+    seen = []
+    agent.update_future_table = lambda: seen.append(agent.train_episodes)
+    for _ in range(5):
+        agent.run_episode(None, train=True)
+    assert seen == recomputed_at
+
+
+def test_a_training_episode_reports_p_active_of_the_recent_success_rate(monkeypatch):
+    agent, env = _agent()
+    env.close()
+    agent.rep = _FakeRep(agent.rep.config, [])
+    _scripted_episodes(monkeypatch, successes=[1.0, 0.0])
+    agent.run_episode(None, train=True)
+    stats = agent.run_episode(None, train=True)
+    assert stats["p_active"] == pytest.approx(1 / (1 + math.exp(2 * 10 * 0.5 - 1)))  # rate 0.5: x = 5
+
+
+def test_phi_is_seeded_by_the_agents_seed_plus_2000_and_the_default_seed_is_0():
+    # phi draws from its own stream, apart from the learners' (seeded by the agent's seed itself)
+    from hrl_edu import rchac
+    from hrl_edu.regularisation import Representation
+
+    _, args = _rchac()
+    args[0].close()
+    reg_config = args[3]
+    s = np.random.default_rng(0).normal(size=(3, 4)).astype(np.float32)
+    for seed in (0, 3):
+        agent = rchac.HACReg(*args[:5], seed=seed)
+        np.testing.assert_array_equal(agent.rep(s), Representation(4, reg_config, seed=seed + 2000)(s))
+    default = rchac.HACReg(*args[:5])
+    np.testing.assert_array_equal(default.rep(s), Representation(4, reg_config, seed=2000)(s))

@@ -751,3 +751,43 @@ def test_phi_is_seeded_by_the_agents_seed_plus_2000_and_the_default_seed_is_0():
         np.testing.assert_array_equal(agent.rep(s), Representation(4, reg_config, seed=seed + 2000)(s))
     default = rchac.HACReg(*args[:5])
     np.testing.assert_array_equal(default.rep(s), Representation(4, reg_config, seed=2000)(s))
+
+
+def test_the_agents_seed_fixes_the_learners_and_the_active_choices_stream():
+    from hrl_edu import rchac
+
+    _, args = _rchac()
+    args[0].close()
+    a, b, c = (rchac.HACReg(*args[:5], seed=s) for s in (3, 3, 0))
+    w = [x.levels[0].learner.actor.net[0].weight for x in (a, b, c)]
+    assert torch.equal(w[0], w[1]) and not torch.equal(w[0], w[2])
+    # the active choices draw from a stream of their own, (seed, 2001)
+    np.testing.assert_array_equal(a.act_rng.random(3), np.random.default_rng([3, 2001]).random(3))
+
+
+def test_p_active_reads_only_the_last_success_window_episodes(monkeypatch):
+    agent, env = _agent(success_window=2)
+    env.close()
+    agent.rep = _FakeRep(agent.rep.config, [])
+    _scripted_episodes(monkeypatch, successes=[1.0, 1.0, 0.0])
+    for _ in range(3):
+        stats = agent.run_episode(None, train=True)
+    assert list(agent._recent) == [1.0, 0.0]
+    assert stats["p_active"] == pytest.approx(1 / (1 + math.exp(2 * 10 * 0.5 - 1)))  # rate 1/2, not 2/3
+
+
+def test_the_top_levels_decision_states_kept_are_the_last_store_size_ones():
+    agent, env = _agent(store_size=2)
+    env.close()
+    agent._training = True
+    for t in range(3):
+        agent._state, agent.train_episodes = np.full(4, float(t)), t
+        agent._lower_goal(1, np.zeros(2), np.zeros(2, np.float32))
+    assert [e for e, _ in agent._boundary] == [1, 2]
+
+
+def test_a_fresh_agent_resumes_with_an_empty_future_table_and_no_decision_states():
+    agent, env = _agent()
+    env.close()
+    state = agent.resume_state()
+    assert state["future_table"] == {} and state["boundary"] == []

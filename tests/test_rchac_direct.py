@@ -791,3 +791,10 @@ def test_a_fresh_agent_resumes_with_an_empty_future_table_and_no_decision_states
     env.close()
     state = agent.resume_state()
     assert state["future_table"] == {} and state["boundary"] == []
+
+
+def test_margin_offsets_set_rho_at_construction_when_it_is_not_one():
+    agent, env = _agent(offsets="margin", latent_scale=4.0, reach_multiple=3.0, subgoal_bound=0.5)
+    env.close()
+    # R = sqrt(1) / 4 (the default margin 1); rho = m R / b = 3 * 0.25 / 0.5, not the box's 1
+    assert agent.offset_scale == pytest.approx(1.5)

@@ -1,6 +1,7 @@
 """hrl_edu.fast_update on the cases tests/test_fast_update.py leaves open (mutation testing found them: see
 data/benchmarks/mutation.md): a critic with a normaliser of its own, three action dimensions, a log-std clamp that
-bites at both ends, the greedy action through a normaliser, and the errors naming a replaced network.
+bites at both ends, the greedy action through a normaliser, the errors naming a replaced network, and the optimisers
+the fused Adam step must leave to ``Optimizer.step`` (decoupled weight decay, capturable, two parameter groups).
 
 The fast path must give the readable update's numbers; the greedy action is written out from the layers' weights.
 """

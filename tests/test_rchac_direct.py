@@ -4,7 +4,7 @@ the batch hook's dense reward and the checkpoint fields.
 
 Each test pins one behaviour that tests/test_rchac.py leaves open (mutation testing found them: see
 data/benchmarks/mutation.md). Expected values are written out by hand; phi is replaced by a fixed linear map where
-a value depends on it.
+a value depends on it, and HAC's episode by a script where only the bookkeeping around it is read.
 """
 
 import math

@@ -15,7 +15,7 @@ since mutmut starts over when the test selection changes; mutmut keeps its resul
 each mutant once, so a stopped run continues where it stopped; ``--fresh`` starts over.
 
 A module's run takes every mutant of it, or those of the functions ``FUNCTIONS`` names (``hac``: its pure
-helpers; ``rchac``: all but its registration; mutmut runs named mutants again, so a stopped run of these starts over). Each mutant runs only the tests that executed its function in mutmut's first (stats) run, on ``--max-children``
+helpers; ``rchac``: all but its registration; mutmut runs named mutants again, so a stopped run of these starts over; finish it with ``--order`` and ``--mutants``, below). Each mutant runs only the tests that executed its function in mutmut's first (stats) run, on ``--max-children``
 processes (default 1: the machines are shared).
 
 After a run, each module's counts, its tests, the wall time and the load average during the run go into
@@ -272,7 +272,6 @@ def _verify_worker(work: Path, names: list[str], tests: list[str], timeout: int 
 def generate(work: Path) -> None:
     """Write the mutants of the run's modules into ``work/mutants`` without running them (mutmut's first step)."""
     from mutmut import __main__ as mm
-
     from mutmut.configuration import reset_config
 
     here = os.getcwd()

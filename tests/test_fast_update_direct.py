@@ -240,7 +240,9 @@ def test_a_replaced_optimiser_that_is_not_fused_adam_takes_its_own_step():
 
 def test_an_amsgrad_adam_takes_its_own_step():
     def prepare(lrn):
-        lrn.critic_opt = torch.optim.Adam(lrn.critic.parameters(), lr=1e-3, amsgrad=True, fused=True)
+        # beta2 0.1: the second moment can fall within three updates, so its running maximum changes the step
+        lrn.critic_opt = torch.optim.Adam(lrn.critic.parameters(), lr=1e-3, betas=(0.9, 0.1), amsgrad=True,
+                                          fused=True)
 
     _agree(lambda fast: _ddpg(fast), prepare)
 

@@ -1,6 +1,7 @@
 """hrl_edu.fast_update on the cases tests/test_fast_update.py leaves open (mutation testing found them: see
 data/benchmarks/mutation.md): a critic with a normaliser of its own, three action dimensions, a log-std clamp that
-bites at both ends, the greedy action through a normaliser, and the errors naming a replaced network.
+bites at both ends, the greedy action through a normaliser, the errors naming a replaced network, and the optimisers
+the fused Adam step must leave to ``Optimizer.step`` (decoupled weight decay, capturable, two parameter groups).
 
 The fast path must give the readable update's numbers; the greedy action is written out from the layers' weights.
 """
@@ -239,7 +240,9 @@ def test_a_replaced_optimiser_that_is_not_fused_adam_takes_its_own_step():
 
 def test_an_amsgrad_adam_takes_its_own_step():
     def prepare(lrn):
-        lrn.critic_opt = torch.optim.Adam(lrn.critic.parameters(), lr=1e-3, amsgrad=True, fused=True)
+        # beta2 0.1: the second moment can fall within three updates, so its running maximum changes the step
+        lrn.critic_opt = torch.optim.Adam(lrn.critic.parameters(), lr=1e-3, betas=(0.9, 0.1), amsgrad=True,
+                                          fused=True)
 
     _agree(lambda fast: _ddpg(fast), prepare)
 
@@ -268,3 +271,34 @@ def test_linear_layers_takes_only_linear_relu_stacks_with_biases():
 
 def test_sac_with_a_fixed_temperature():
     _agree(lambda fast: _sac(fast, autotune=False, alpha_init=0.2))
+
+
+def test_an_adam_with_decoupled_weight_decay_takes_its_own_step():
+    # the fused call is given no decoupled weight decay (it would decay through the gradient, L2-style): such an
+    # Adam must keep its own step, and the numbers then match the readable update's
+    def prepare(lrn):
+        lrn.critic_opt = torch.optim.Adam(lrn.critic.parameters(), lr=1e-2, weight_decay=0.5,
+                                          decoupled_weight_decay=True, fused=True)
+
+    _agree(lambda fast: _ddpg(fast), prepare)
+
+
+def test_a_capturable_adam_is_stepped_by_optimizer_step():
+    # capturable keeps Adam's step count on the device, which the fused call here does not handle: opt.step()
+    lrn = _ddpg(True)
+    lrn.critic_opt = opt = torch.optim.Adam(lrn.critic.parameters(), lr=1e-3, fused=True, capturable=True)
+    calls = []
+    opt.step = lambda *a, _step=opt.step, **k: (calls.append(1), _step(*a, **k))[1]
+    for b in _batches(3, 2):
+        lrn.update(b)
+    assert len(calls) == 3  # every update's, not only the first (which makes Adam's state)
+
+
+def test_an_adam_with_two_parameter_groups_takes_its_own_step():
+    # two groups with their own learning rates: only Optimizer.step knows them
+    def prepare(lrn):
+        params = list(lrn.critic.parameters())
+        lrn.critic_opt = torch.optim.Adam([{"params": params[:2]}, {"params": params[2:], "lr": 1e-2}],
+                                          lr=1e-3, fused=True)
+
+    _agree(lambda fast: _ddpg(fast), prepare)

@@ -59,7 +59,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from hrl_edu.nets import mlp
+from hrl_edu.nets import adam, mlp
 
 SELECTIONS = ("paper", "code")
 #: fewer triplet anchors than this: re-sorting is as cheap as the sorted pool (benchmarks/bench_phi_pool.py)
@@ -371,7 +371,7 @@ class Representation:
             torch.manual_seed(seed)
             self.phi: nn.Module = mlp(obs_dim, cfg.hidden, cfg.latent_dim)
         self.phi_old: nn.Module | None = None
-        self.opt = torch.optim.Adam(self.phi.parameters(), lr=cfg.lr)
+        self.opt = adam(self.phi.parameters(), cfg.lr, torch.device("cpu"))  # fused: 50,000 steps a round
         self.rng = np.random.default_rng(seed)
         self.updates = 0
 
@@ -432,7 +432,9 @@ class Representation:
             else:
                 a = pool.draw(cfg.batch_size, self.rng)
                 b, f = a + 1, a + cfg.c
-            per = slowness_loss(self.phi(S[a]), self.phi(S[b]), self.phi(S[f]), cfg.margin)
+            # one forward for the three (a batch of 3n rows, the same per-row maths): less per-call overhead
+            z_a, z_b, z_f = self.phi(S[np.concatenate([a, b, f])]).split(len(a))
+            per = slowness_loss(z_a, z_b, z_f, cfg.margin)
             loss = per.mean()
             if regularise and stable.size:
                 rows = stable[self.rng.integers(0, stable.size, min(cfg.batch_size, stable.size))]

@@ -172,17 +172,11 @@ def order(work: Path, modules: list[str]) -> list[tuple[str, float]]:
     """The mutants of ``modules`` (those FUNCTIONS names) in the order ``mutmut run`` tries them, each with its
     estimated time: mutmut's own steps up to its stats run (kept in ``work``, so the next run there reuses it)."""
     from mutmut import __main__ as mm
-    from mutmut.configuration import reset_config
 
     here = os.getcwd()
     os.chdir(work)
     try:
-        reset_config()
-        mm.set_mutant_under_test("mutant_generation")
-        mm.config()
-        os.makedirs(mm.get_mutants_dir(), exist_ok=True)
-        mm.copy_src_dir()
-        mm.copy_also_copy_files()
+        _start_generation(mm)
         sys.path[:] = [q for q in sys.path if Path(q or ".").resolve() != ROOT]  # the mutants, not the project
         mm.setup_source_paths()
         mm.store_lines_covered_by_tests()
@@ -269,20 +263,26 @@ def _verify_worker(work: Path, names: list[str], tests: list[str], timeout: int 
     return 0
 
 
+def _start_generation(mm) -> None:
+    """mutmut's first steps in the run's directory (the current one): its settings, the copied sources."""
+    from mutmut.configuration import reset_config
+
+    reset_config()  # the run's pyproject.toml, not one read before (that would mutate every module)
+    mm.set_mutant_under_test("mutant_generation")
+    mm.config()
+    os.makedirs(mm.get_mutants_dir(), exist_ok=True)
+    mm.copy_src_dir()
+    mm.copy_also_copy_files()
+
+
 def generate(work: Path) -> None:
     """Write the mutants of the run's modules into ``work/mutants`` without running them (mutmut's first step)."""
     from mutmut import __main__ as mm
-    from mutmut.configuration import reset_config
 
     here = os.getcwd()
     os.chdir(work)
     try:
-        reset_config()  # the run's pyproject.toml, not one read before (that would mutate every module)
-        mm.set_mutant_under_test("mutant_generation")
-        mm.config()
-        os.makedirs(mm.get_mutants_dir(), exist_ok=True)
-        mm.copy_src_dir()
-        mm.copy_also_copy_files()
+        _start_generation(mm)
         mm.setup_source_paths()
         mm.create_mutants(1)
     finally:
